@@ -91,7 +91,7 @@ def test_issue_example_gives_300_900_700():
 
 @pytest.mark.parametrize("pairs,needle", [
     ([[40, 90], [40, 90], [100, 110]], "singular"),
-    ([[10, 100], [50, 20], [90, -40]], "no real linkage"),
+    ([[10, 100], [50, 20], [90, -40]], "branch/circuit defect"),  # a negative length is flipped (issue 13), then defective
     ([[10, 170], [20, 160], [30, 150]], "singular"),  # phi + psi = 180° at every pair: dependent rows
 ])
 def test_no_real_solution(pairs, needle):

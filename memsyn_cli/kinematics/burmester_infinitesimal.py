@@ -165,23 +165,37 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
         raise InputError(f"mechanism.ground_um = {mechanism.ground_um} differs from synthesis.fourbar_um.frame = "
                          f"{dims.frame}; give the frame once (fourbar_um.frame)", "mechanism.ground_um")
     fb = Fourbar(ground=dims.frame, input=dims.crank, coupler=dims.coupler, output=dims.rocker)
-    phi0 = math.radians(synthesis.crank_angle_deg)
     branch = synthesis.assembly
+    scan = None
+    ang = synthesis.crank_angle_deg
+    if not isinstance(ang, float):
+        order, scan = _scanned(fb, synthesis)
+        for ang in order[:5]:  # the batch scan's choice, confirmed by the exact analysis (else the next one)
+            try:
+                analyse(fb, math.radians(ang), branch)
+                break
+            except inv_mod.MotionError:
+                continue
+        scan["chosen_deg"] = ang
+    phi0 = math.radians(ang)
     if fb.position(phi0, branch) is None:
         raise InputError(f"the four-bar {dims.crank}/{dims.coupler}/{dims.rocker}/{dims.frame} µm cannot close at "
-                         f"crank angle {synthesis.crank_angle_deg}°", "synthesis.crank_angle_deg")
+                         f"crank angle {ang}°; choose another crank angle, or leave crank_angle_deg out so that "
+                         "memsyn scans it", "synthesis.crank_angle_deg")
     try:
         an = analyse(fb, phi0, branch)
     except inv_mod.MotionError as err:
-        raise InputError(f"at crank angle {synthesis.crank_angle_deg}°: {err}", "synthesis.crank_angle_deg") from None
+        raise InputError(f"at crank angle {ang}°: {err}", "synthesis.crank_angle_deg") from None
     if not an.burmester:
-        raise InputError(f"no real Burmester point at crank angle {synthesis.crank_angle_deg}° on the "
+        raise InputError(f"no real Burmester point at crank angle {ang}° on the "
                          f"{branch} assembly (the two besides the pins L, E are complex); try another crank angle "
-                         "or assembly", "synthesis.crank_angle_deg")
+                         "or assembly, or leave crank_angle_deg out (or give [lo, hi]) so that memsyn scans it",
+                         "synthesis.crank_angle_deg")
     rng = math.radians(synthesis.crank_range_deg)
     if not crank_interval_closes(fb, phi0, rng):
         raise InputError(f"the loop does not close (or passes a toggle) within ±{synthesis.crank_range_deg}° of the "
-                         f"crank angle {synthesis.crank_angle_deg}°", "synthesis.crank_range_deg")
+                         f"crank angle {ang}°; make crank_range_deg smaller or move the crank angle",
+                         "synthesis.crank_range_deg")
 
     inv = an.inv
     L, E = inv.L, inv.E
@@ -221,7 +235,7 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
     k = range(len(inv.canon))
     report = {
         "fourbar_um": dims.model_dump(),
-        "crank_angle_deg": synthesis.crank_angle_deg,
+        "crank_angle_deg": ang,
         "crank_range_deg": synthesis.crank_range_deg,
         "branch": branch,
         **grashof(fb),
@@ -244,6 +258,8 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
         "pins": pins,
         "selected_point": selected,
     }
+    if scan is not None:
+        report["crank_scan"] = scan
 
     # PRB linkage over the crank range; B rides on the coupler as a named point
     def conf_at(ph: float) -> dict:
@@ -269,3 +285,47 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
               + ("" if tol is None else f" (tolerance {tol} µm)"), "B"),
     ]
     return KinematicsResult(method="burmester-infinitesimal", prb=prb, report=report, checks=checks)
+
+
+def _scanned(fb: Fourbar, synthesis) -> tuple[list[float], dict]:
+    """Scan the crank angle (kinematics.search.crank_scan); choose the position with real Burmester points
+    whose crank range closes, nearest `select.near_um` if given, else with the best transmission angle."""
+    from memsyn_cli.kinematics.search import crank_nodes, crank_scan
+
+    rng = math.radians(synthesis.crank_range_deg)
+    nodes = crank_nodes(synthesis.crank_angle_deg, synthesis.scan_step_deg)
+    recs = crank_scan(fb, synthesis.assembly, nodes)
+    real = [r for r in recs if r["burmester_points"]]
+    usable = [r for r in real if crank_interval_closes(fb, math.radians(r["crank_angle_deg"]), rng)]
+    where = ("a full turn" if synthesis.crank_angle_deg is None else
+             f"[{synthesis.crank_angle_deg[0]:g}, {synthesis.crank_angle_deg[1]:g}]°")
+    if not usable:
+        raise InputError(f"no crank angle in {where} (step {synthesis.scan_step_deg:g}°) has real Burmester points "
+                         f"with the loop closed over ±{synthesis.crank_range_deg:g}°"
+                         + (f" ({len(real)} have real points but not the range)" if real else "")
+                         + "; try the other assembly, other link lengths, a smaller crank_range_deg or a wider "
+                         "interval", "synthesis.crank_angle_deg")
+    sel = synthesis.select
+    if sel is not None and sel.near_um is not None:
+        target = complex(*sel.near_um)
+        usable.sort(key=lambda r: min(abs(complex(*p["xy_um"]) - target) for p in r["burmester_points"]))
+        why = f"the Burmester point nearest select.near_um {list(sel.near_um)}"
+    else:
+        usable.sort(key=lambda r: -r["transmission_deg"])
+        why = "the largest transmission angle among the positions with real Burmester points"
+    closing = {id(r) for r in usable}
+    angles = [r["crank_angle_deg"] for r in real]
+    intervals, step = [], synthesis.scan_step_deg
+    for a in angles:
+        if intervals and abs(a - intervals[-1][1] - step) <= 1e-9 * max(1.0, abs(a)):
+            intervals[-1][1] = a
+        else:
+            intervals.append([a, a])
+    rd = lambda v: None if v is None else round(v, 4)  # noqa: E731
+    return [r["crank_angle_deg"] for r in usable], {
+        "interval_deg": [float(nodes[0]), float(nodes[-1])], "step_deg": step, "positions": len(recs),
+        "real_intervals_deg": intervals, "why": why,
+        "with_real_points": [{"crank_angle_deg": r["crank_angle_deg"], "transmission_deg": rd(r["transmission_deg"]),
+                              "range_closes": id(r) in closing,
+                              "burmester_points": [{"xy_um": [rd(v) for v in p["xy_um"]], "radius_um": rd(p["radius_um"])}
+                                                   for p in r["burmester_points"]]} for r in real]}

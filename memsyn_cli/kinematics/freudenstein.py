@@ -43,23 +43,30 @@ def solve_K(phi: np.ndarray, psi: np.ndarray) -> tuple[np.ndarray, float]:
     s = np.linalg.svd(A, compute_uv=False)
     if s[-1] <= 1e-10 * s[0]:
         raise InputError("singular Freudenstein system: the precision pairs do not determine the linkage "
-                         "(repeated or dependent pairs)", FIELD)
+                         "(repeated or dependent pairs); make the pairs distinct and independent", FIELD)
     K = np.linalg.lstsq(A, rhs, rcond=None)[0]
     return K, float(np.max(np.abs(A @ K - rhs)))
 
 
-def lengths(K: np.ndarray, d: float) -> tuple[float, float, float]:
-    """(a, b, c) from K and the frame d; refuses negative or imaginary lengths."""
+def lengths(K: np.ndarray, d: float, flip: bool = True) -> tuple[float, float, float, tuple[bool, bool]]:
+    """(a, b, c, (input flipped, output flipped)) from K and the frame d.
+
+    A negative a = d/K1 (or c = d/K2) is the same link turned by 180°: its length is |a| and it is
+    drawn at φ + 180° (the textbook reading). With flip=False (the platform, whose links are named
+    by the seed's Fig. 3) a negative length is refused. An imaginary coupler is always refused.
+    """
     K1, K2, K3 = K
-    if K1 <= 0 or K2 <= 0:
+    if K1 == 0 or K2 == 0 or (not flip and (K1 < 0 or K2 < 0)):
         which = "input" if K1 <= 0 else "output"
-        raise InputError(f"no real linkage: Freudenstein gives a negative {which} link length "
-                         f"(K1 = {K1:.6g}, K2 = {K2:.6g})", FIELD)
+        raise InputError(f"no real linkage: Freudenstein gives a {'zero' if 0 in (K1, K2) else 'negative'} {which} "
+                         f"link length (K1 = {K1:.6g}, K2 = {K2:.6g}); change the precision pairs", FIELD)
     a, c = d / K1, d / K2
     b2 = a * a + c * c + d * d - 2 * a * c * K3
     if b2 <= 0:
-        raise InputError(f"no real linkage: the coupler length is imaginary (b² = {b2:.6g} µm²)", FIELD)
-    return a, math.sqrt(b2), c
+        raise InputError(f"no real linkage: the coupler length is imaginary (b² = {b2:.6g} µm²); change the "
+                         "precision pairs, or give a function with its start angles left free "
+                         "(function.phi_span_deg without phi_start_deg) so that memsyn searches them", FIELD)
+    return abs(a), math.sqrt(b2), abs(c), (a < 0, c < 0)
 
 
 def common_branch(fb: Fourbar, phi: np.ndarray, psi: np.ndarray) -> str:
@@ -72,7 +79,9 @@ def common_branch(fb: Fourbar, phi: np.ndarray, psi: np.ndarray) -> str:
         detail = ", ".join(f"({math.degrees(f):g}°, {math.degrees(s):g}°): {b}" for f, s, b in zip(phi, psi, branches))
         raise InputError("defective linkage (branch/circuit defect): no single assembly branch passes through "
                          "all precision pairs (" + detail +
-                         "); the linkage would have to be disassembled between them", FIELD)
+                         "); the linkage would have to be disassembled between them. Change the pairs, or give "
+                         "a function with free start angles (phi_span_deg, psi_span_deg) so that memsyn searches "
+                         "for a defect-free linkage", FIELD)
     return branches[0]
 
 
@@ -92,10 +101,21 @@ def chebyshev(lo: float, hi: float, n: int) -> np.ndarray:
     return 0.5 * (lo + hi) - 0.5 * (hi - lo) * np.cos((2 * j - 1) * np.pi / (2 * n))
 
 
+def _angle_range(fspec, ang: str, start: float | None) -> tuple[float, float]:
+    """(start, end) in rad of the input (ang="phi") or output angle: the spec's range, or start + span."""
+    rng = getattr(fspec, f"{ang}_range_deg")
+    if rng is not None:
+        return tuple(float(v) for v in np.radians(rng))
+    fixed = getattr(fspec, f"{ang}_start_deg")
+    s0 = start if start is not None else (math.radians(fixed) if isinstance(fixed, float) else 0.0)
+    return s0, s0 + math.radians(getattr(fspec, f"{ang}_span_deg"))
+
+
 class FunctionMap:
     """psi = f(phi): x and y = expr(x) mapped linearly onto the input and output angle ranges (rad)."""
 
-    def __init__(self, fspec):
+    def __init__(self, fspec, phi0: float | None = None, psi0: float | None = None):
+        """phi0, psi0 (rad): the start angles, for a spec that gives spans (a searched or fixed start)."""
         from memsyn_cli.spec.expr import evaluate, parse
 
         f = "synthesis.function"
@@ -103,8 +123,8 @@ class FunctionMap:
         self.xs, self.xf = fspec.x_range
         if self.xs == self.xf:
             raise InputError("x_range must have two different ends", f + ".x_range")
-        self.phis, self.phif = np.radians(fspec.phi_range_deg)
-        self.psis, self.psif = np.radians(fspec.psi_range_deg)
+        self.phis, self.phif = _angle_range(fspec, "phi", phi0)
+        self.psis, self.psif = _angle_range(fspec, "psi", psi0)
         if self.phis == self.phif or self.psis == self.psif:
             raise InputError("the angle ranges must have two different ends",
                              f + (".phi_range_deg" if self.phis == self.phif else ".psi_range_deg"))
@@ -115,6 +135,21 @@ class FunctionMap:
         if self.ys == self.yf:
             raise InputError("f(x_start) = f(x_end): the output range cannot be mapped", f + ".x_range")
         self.spacing, self.n = fspec.spacing, fspec.points
+
+    def fractions(self) -> tuple[np.ndarray, np.ndarray]:
+        """The precision points as fractions of the input and output spans (what the start angles do not move)."""
+        x = self.x_points()
+        return (x - self.xs) / (self.xf - self.xs), (self._y(x) - self.ys) / (self.yf - self.ys)
+
+    def output_fraction(self, u: np.ndarray) -> np.ndarray:
+        """The desired output fraction at input fraction u."""
+        return (self._y(self.xs + np.asarray(u) * (self.xf - self.xs)) - self.ys) / (self.yf - self.ys)
+
+    def x_of_phi(self, phi):
+        return self.xs + (np.asarray(phi) - self.phis) / (self.phif - self.phis) * (self.xf - self.xs)
+
+    def y_of_psi(self, psi):
+        return self.ys + (np.asarray(psi) - self.psis) / (self.psif - self.psis) * (self.yf - self.ys)
 
     def x_points(self) -> np.ndarray:
         if self.spacing == "chebyshev":
@@ -136,22 +171,106 @@ class FunctionMap:
 def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
     fmap = None
     if synthesis.function is not None:
+        if synthesis.function.searched:
+            if topology.kind != "fourbar":
+                raise InputError("the start-angle search is for four-bars; give the platform's angles as "
+                                 "phi_range_deg and psi_range_deg", "synthesis.function")
+            return _searched(mechanism, synthesis)
         fmap = FunctionMap(synthesis.function)
         phi, psi = fmap.pairs()
     else:
         pairs = np.radians(np.asarray(synthesis.precision_pairs_deg, float))
         phi, psi = pairs[:, 0], pairs[:, 1]
     if topology.kind == "fourbar":
-        try:
-            return _fourbar(mechanism, synthesis, phi, psi, fmap)
-        except InputError as exc:  # name the spec key the user wrote
-            if fmap is not None and exc.field == FIELD:
-                raise InputError(exc.message + " (from the function's precision points)", "synthesis.function") from None
-            raise
+        return _function_fourbar(mechanism, synthesis, phi, psi, fmap)
     if mechanism.kind != "parallel-platform-3dof":
         raise InputError("the platform's dimensions are needed: use mechanism kind parallel-platform-3dof "
                          "with p_um and h_um", "mechanism.kind")
     return _platform(mechanism, synthesis, phi, psi)
+
+
+def _function_fourbar(mechanism, synthesis, phi, psi, fmap):
+    try:
+        return _fourbar(mechanism, synthesis, phi, psi, fmap)
+    except InputError as exc:  # name the spec key the user wrote
+        if fmap is not None and exc.field == FIELD:
+            raise InputError(exc.message + " (from the function's precision points)", "synthesis.function") from None
+        raise
+
+
+def _searched(mechanism, synthesis) -> KinematicsResult:
+    """Search the free start angles (kinematics.search), synthesise the best nodes in full, keep the top N."""
+    from memsyn_cli.kinematics import search
+
+    fs, opt = synthesis.function, synthesis.search
+    d = mechanism.ground_um
+    if d is None:
+        raise InputError("Freudenstein synthesis of a four-bar needs the frame length", "mechanism.ground_um")
+    unit = FunctionMap(fs)  # start angles 0: the fractions and the spans
+    t, s_ = unit.fractions()
+    nodes = {a: (search.start_nodes(getattr(fs, f"{a}_start_deg"), opt.grid) if getattr(fs, f"{a}_range_deg") is None
+                 else np.array([getattr(unit, f"{a}s")])) for a in ("phi", "psi")}
+    scr = search.screen(t, s_, unit.phif - unit.phis, unit.psif - unit.psis, nodes["phi"], nodes["psi"], d,
+                        unit.output_fraction, opt.grashof, opt.max_link_ratio)
+    order = scr.order(synthesis.min_transmission_deg, synthesis.max_structural_error_deg)
+    n_valid = len(order)
+    where = (f"φ₀ {_interval(fs.phi_start_deg, fs.phi_range_deg)}, ψ₀ {_interval(fs.psi_start_deg, fs.psi_range_deg)}")
+    if n_valid == 0:
+        raise InputError(f"no start angles in {where} ({len(scr.valid)} nodes, exact Freudenstein at each) give a "
+                         f"linkage without a branch defect that closes over the whole range with links within "
+                         f"{opt.max_link_ratio:g}:1; widen the start-angle "
+                         "intervals, change the spans (phi_span_deg, psi_span_deg) or the frame (ground_um)",
+                         "synthesis.function")
+    results = []
+    for k in order[: min(n_valid, 3 * opt.keep)]:
+        fmap = FunctionMap(fs, float(scr.phi0[k]), float(scr.psi0[k]))
+        phi, psi = fmap.pairs()
+        try:
+            res = _fourbar(mechanism, synthesis, phi, psi, fmap)
+        except InputError as exc:
+            results.append(({"phi_start_deg": math.degrees(scr.phi0[k]), "psi_start_deg": math.degrees(scr.psi0[k]),
+                             "failed": ["synthesis"], "refused": exc.message}, None))
+            continue
+        r = res.report
+        cand = {"phi_start_deg": round(math.degrees(fmap.phis), 9), "psi_start_deg": round(math.degrees(fmap.psis), 9),
+                "lengths_um": {n: res.prb.links[n].length_um for n in ("ground", "input", "coupler", "output")},
+                "flipped": r["flipped"], "branch": r["branch"],
+                "grashof_class": r["fourbars"][0]["analysis"]["grashof_class"],
+                "transmission_min_deg": r["fourbars"][0]["analysis"]["transmission_min_deg"],
+                "structural_error_deg_max": r.get("structural_error_deg_max"),
+                "failed": [c.name for c in res.checks if not c.passed]}
+        results.append((cand, res))
+    ranked = search.rank([c for c, _ in results])
+    best = next(res for c, res in results if c is ranked[0])
+    if best is None:
+        raise InputError(f"no start angles in {where} give a linkage memsyn can build: "
+                         + ranked[0].get("refused", "") + "; widen the intervals or change the spans",
+                         "synthesis.function")
+    keep = [{k: v for k, v in c.items() if k != "failed"} | {"failed_checks": c["failed"]} for c in ranked[: opt.keep]]
+    report = dict(best.report)
+    report["candidates"] = keep
+    report["search"] = {"phi_start_deg": _interval(fs.phi_start_deg, fs.phi_range_deg),
+                        "psi_start_deg": _interval(fs.psi_start_deg, fs.psi_range_deg),
+                        "grid": opt.grid, "nodes": int(len(scr.valid)), "linkages_valid": n_valid,
+                        "nodes_passing_screen": int(np.sum(scr.failed(synthesis.min_transmission_deg,
+                                                                      synthesis.max_structural_error_deg) == 0)),
+                        "synthesised": len(results), "grashof": opt.grashof,
+                        "ranking": "defect-free first; then fewer failed checks; then smaller structural error "
+                                   "(the validated device's error decides first once validation ranks candidates)"}
+    checks = list(best.checks) + [check("start-angle-search", True,
+                                        f"{n_valid} distinct defect-free linkages from {len(scr.valid)} start-angle nodes; "
+                                        f"chosen φ₀ = {keep[0]['phi_start_deg']:.4g}°, ψ₀ = "
+                                        f"{keep[0]['psi_start_deg']:.4g}° ({keep[0]['reason']})")]
+    return KinematicsResult(method="freudenstein", prb=best.prb, report=report, checks=checks)
+
+
+def _interval(start, rng) -> list | float:
+    """The searched (or fixed) start angle as the report states it (deg)."""
+    if rng is not None:
+        return float(rng[0])
+    if start is None:
+        return [0.0, 360.0]
+    return list(start) if isinstance(start, tuple) else float(start)
 
 
 def _branch(fb, phi, psi, synthesis) -> str:
@@ -175,15 +294,17 @@ def _checks(err: float, resid: float, n: int) -> list:
                   f"largest residual of Freudenstein's equation {resid:.3g}")]
 
 
-def structural_error(fb: Fourbar, fmap: FunctionMap, branch: str, samples: int = 721):
-    """Largest |psi_generated(phi) − psi_desired(phi)| (deg) over the whole input range, on the branch."""
+def structural_error(fb: Fourbar, fmap: FunctionMap, branch: str, samples: int = 721, offsets=(0.0, 0.0)):
+    """Largest |psi_generated(phi) − psi_desired(phi)| (deg) over the whole input range, on the branch.
+
+    offsets (rad): the link angles minus the function's angles (π for a link turned by 180°)."""
     from memsyn_cli.kinematics.analysis import positions
 
     phi = np.linspace(fmap.phis, fmap.phif, samples)
-    _, E, h = positions(fb.input, fb.coupler, fb.output, fb.ground, phi, 1.0 if branch == "open" else -1.0)
+    _, E, h = positions(fb.input, fb.coupler, fb.output, fb.ground, phi + offsets[0], 1.0 if branch == "open" else -1.0)
     if np.any(h <= 0):
         return None, phi, None
-    psi_gen = np.arctan2(E[:, 1], E[:, 0] - fb.ground)
+    psi_gen = np.arctan2(E[:, 1], E[:, 0] - fb.ground) - offsets[1]
     dev = np.degrees(np.remainder(psi_gen - fmap.psi_of_phi(phi) + np.pi, 2 * np.pi) - np.pi)
     return float(np.max(np.abs(dev))), phi, np.c_[np.degrees(fmap.psi_of_phi(phi)) + dev, dev]
 
@@ -195,18 +316,21 @@ def _fourbar(mechanism, synthesis, phi, psi, fmap=None) -> KinematicsResult:
     if d is None:
         raise InputError("Freudenstein synthesis of a four-bar needs the frame length", "mechanism.ground_um")
     K, resid = solve_K(phi, psi)
-    a, b, c = lengths(K, d)
+    a, b, c, flip = lengths(K, d)
+    off = (math.pi if flip[0] else 0.0, math.pi if flip[1] else 0.0)
+    phl, psl = phi + off[0], psi + off[1]  # the links' angles
     fb = Fourbar(d, a, b, c)
     n = len(phi)
-    branch = _branch(fb, phi, psi, synthesis)  # a branch switch is a defect: refused, with the reason
+    branch = _branch(fb, phl, psl, synthesis)  # a branch switch is a defect: refused, with the reason
     if n == 3:
-        joints = [configuration(fb, f, s) for f, s in zip(phi, psi)]  # exact: the prescribed configurations
+        joints = [configuration(fb, f, s) for f, s in zip(phl, psl)]  # exact: the prescribed configurations
     else:
-        poses = [fb.position(f, branch) for f in phi]
+        poses = [fb.position(f, branch) for f in phl]
         if any(p is None for p in poses):
-            raise InputError("the least-squares linkage cannot be assembled at every precision input angle", FIELD)
-        joints = [configuration(fb, f, p.psi) for f, p in zip(phi, poses)]
-    err = precision_error(fb, phi, psi, branch)
+            raise InputError("the least-squares linkage cannot be assembled at every precision input angle; "
+                             "change the pairs or use fewer points", FIELD)
+        joints = [configuration(fb, f, p.psi) for f, p in zip(phl, poses)]
+    err = precision_error(fb, phl, psl, branch)
     confs = [{k: (float(v[0]), float(v[1])) for k, v in j.items()} for j in joints]
     Ls = np.array([c_["L"] for c_ in confs])
     Es = np.array([c_["E"] for c_ in confs])
@@ -215,6 +339,12 @@ def _fourbar(mechanism, synthesis, phi, psi, fmap=None) -> KinematicsResult:
     prb = fourbar_prb(confs, motion=an.motion(res, (0.0, 0.0), (d, 0.0)))
     report = _report(K, resid, branch, err, n)
     checks = _checks(err, resid, n)
+    report["flipped"] = {"input": bool(flip[0]), "output": bool(flip[1])}
+    report["link_angle_offset_deg"] = {"input": math.degrees(off[0]), "output": math.degrees(off[1])}
+    if any(flip):
+        which = " and ".join(w for w, f in zip(("input", "output"), flip) if f)
+        checks.append(check("link-flip", True, f"Freudenstein gives a negative {which} link length: the {which} link "
+                            "is the same link turned by 180° (drawn at the function's angle + 180°)", which))
     report["driving_dyad"] = None if drive is None else drive.report()
     checks += acks
     report["precision_points_deg"] = [[math.degrees(f), math.degrees(s)] for f, s in zip(phi, psi)]
@@ -222,10 +352,13 @@ def _fourbar(mechanism, synthesis, phi, psi, fmap=None) -> KinematicsResult:
                        {"center_um": [d, 0.0], "circle_um": list(confs[0]["E"]), "length_um": c}]
     report["fourbars"] = [an.entry(1, (0, 1), res, acks, drive)]
     if fmap is not None:
-        se, grid, dev = structural_error(fb, fmap, branch)
+        se, grid, dev = structural_error(fb, fmap, branch, offsets=off)
         report["structural_error_deg_max"] = se
         report["function"] = {"expr": fmap.expr.text, "spacing": fmap.spacing, "points": fmap.n,
-                              "x_points": [float(v) for v in fmap.x_points()]}
+                              "x_points": [float(v) for v in fmap.x_points()],
+                              "x_range": [fmap.xs, fmap.xf], "y_range": [fmap.ys, fmap.yf],
+                              "phi_range_deg": [math.degrees(fmap.phis), math.degrees(fmap.phif)],
+                              "psi_range_deg": [math.degrees(fmap.psis), math.degrees(fmap.psif)]}
         if dev is not None:
             step = max(1, len(grid) // 180)
             # [φ, ψ generated, ψ generated − ψ desired] (deg) along the range
@@ -249,7 +382,7 @@ def _platform(mechanism, synthesis, phi, psi) -> KinematicsResult:
     p, h = mechanism.p_um, mechanism.h_um
     d = math.hypot(p, h)
     K, resid = solve_K(psi, phi)  # textbook input angle = seed's psi (link c), output = seed's phi (link a)
-    c, b, a = lengths(K, d)
+    c, b, a, _ = lengths(K, d, flip=False)
     fb = Fourbar(d, c, b, a)
     branch = _branch(fb, psi, phi, synthesis)
     # forward analysis driven by the seed's input a (the textbook output link): psi from phi

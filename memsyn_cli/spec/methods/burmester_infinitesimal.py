@@ -25,7 +25,7 @@ class SelectSpec(Strict):
     index: StrictInt | None = Field(None, ge=0)  # or by its index in kinematics.burmester_points
 
     @model_validator(mode="after")
-    def _one(self):
+    def _one(self):  # noqa: D401
         if self.near_um is not None and self.index is not None:
             raise ValueError("give near_um or index, not both")
         return self
@@ -34,8 +34,19 @@ class SelectSpec(Strict):
 class BurmesterInfinitesimalSpec(Strict):
     method: Literal["burmester-infinitesimal"]
     fourbar_um: FourbarDims
-    crank_angle_deg: Finite  # the crank position where the path is approximated
+    crank_angle_deg: Finite | tuple[Finite, Finite] | None = Field(
+        None, description="crank position (deg) where the path is approximated; [lo, hi] or omitted: memsyn scans "
+        "that interval (or a full turn) and takes the position with real Burmester points and the best "
+        "transmission angle")
+    scan_step_deg: Positive = Field(1.0, le=30.0, description="step of the crank-angle scan (deg)")
     assembly: Literal["open", "crossed"] = "open"  # open: E left of the directed line L -> M
     select: SelectSpec | None = None
     crank_range_deg: Positive = Field(10.0, le=90.0)  # ± crank rotation the device must make (hinge ranges, B's arc)
     arc_tolerance_um: Positive | None = None  # if given: a check that B stays this close to its circle over the range
+
+    @model_validator(mode="after")
+    def _interval(self):
+        c = self.crank_angle_deg
+        if isinstance(c, tuple) and not c[0] < c[1]:
+            raise ValueError("crank_angle_deg: a scan interval [lo, hi] needs lo < hi")
+        return self
