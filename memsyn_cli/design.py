@@ -8,6 +8,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from memsyn_cli import __version__
 from memsyn_cli.checks import Check
+from memsyn_cli.design_loop import LoopRound
 from memsyn_cli.hinges.model import Hinge
 from memsyn_cli.layout.model import Layout
 from memsyn_cli.prb import PrbLinkage
@@ -24,8 +25,11 @@ class Design(BaseModel):
     kinematics: dict[str, Any]  # {"method": ..., method-specific keys}
     prb: PrbLinkage | None = None
     scale: float = 1.0  # drawn device / PRB linkage
+    motion_scaled: bool = False  # a task of positions drawn at a scale other than 1: the motion is not the spec's
+    scale_note: str | None = None  # what the scale does to the motion, in words, when it changes it
     hinges: list[Hinge] = Field(default_factory=list)
     layout: Layout | None = None
+    design_loop: list[LoopRound] = Field(default_factory=list)  # every round of the design loop, in order
     checks: list[Check] = Field(default_factory=list)
 
     @model_validator(mode="after")

@@ -9,9 +9,8 @@
 
 from __future__ import annotations
 
-from memsyn_cli import kinematics, scale
+from memsyn_cli import design_loop, kinematics, scale
 from memsyn_cli.design import Design
-from memsyn_cli.hinges import substitute
 from memsyn_cli.layout import build as layout
 from memsyn_cli.mechanics.materials import resolve
 from memsyn_cli.spec.design import DesignSpec
@@ -19,7 +18,7 @@ from memsyn_cli.topology import graph
 
 
 def run(spec: DesignSpec) -> Design:
-    """topology -> kinematics -> hinge sizing -> scale and layout; every check collected, none printed."""
+    """topology -> kinematics -> the design loop (hinges, drawing, validation); every check collected, none printed."""
     topology = graph.build(spec.mechanism)
     checks = graph.checks(topology)
     kin = kinematics.synthesize(topology, spec.mechanism, spec.synthesis)
@@ -27,12 +26,11 @@ def run(spec: DesignSpec) -> Design:
     design = dict(name=spec.name, spec=spec.model_dump(mode="json"), topology=topology,
                   kinematics={"method": kin.method, **kin.report}, prb=kin.prb)
     if kin.prb is not None:
-        material = resolve(spec.material)
-        sizes = substitute.size(kin.prb, material, spec.process, spec.hinges, spec.layout)
-        fit = scale.choose(kin.prb, sizes, material, spec.process, spec.hinges, spec.layout)
-        checks += fit.checks
-        design.update(scale=fit.scale, hinges=fit.hinges)
-        if fit.drawn.fits:  # never draw overlapping shapes
-            design["layout"] = layout.to_layout(kin.prb.scaled(fit.scale), fit.drawn, spec.layout)
+        out = design_loop.design(kin.prb, spec, resolve(spec.material), angles=scale.angles_only(kin.method))
+        checks += out.checks
+        design.update(scale=out.scale, hinges=out.hinges, design_loop=out.rounds,
+                      motion_scaled=out.motion_note is not None, scale_note=out.motion_note)
+        if out.drawn is not None and out.drawn.fits:  # never draw overlapping shapes
+            design["layout"] = layout.to_layout(kin.prb.scaled(out.scale), out.drawn, spec.layout)
             checks.append(layout.validity(design["layout"]))
     return Design(**design, checks=checks)

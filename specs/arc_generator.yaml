@@ -9,7 +9,8 @@ synthesis:
   assembly: open                    # which circle intersection for E; 'crossed' is the other
   select: {near_um: [-280, 280]}    # which Burmester point to build the device on (optional)
   crank_range_deg: 10               # ± crank rotation: hinge ranges and B's arc
-# The seed's 45 µm crank is too short for curved-beam hinges at the default 50 µm RIE process
-# (the `scale` check says so and offers 6x); `auto` draws the device at the smallest scale that fits.
+# The seed's 45 µm crank is too short for curved-beam hinges at the default 50 µm RIE process (at
+# scale 1 the `scale` check says so and that 6x fits). Its lengths are positions, so `auto` would keep
+# them and fail: the spec asks for 6x explicitly, and design.json says the motion is scaled (scale_note).
 # Scaling keeps B a Burmester point: every length, B's position and its circle's radius scale alike.
-layout: {scale: auto}
+layout: {scale: 6}

@@ -6,12 +6,12 @@ mechanism: {kind: fourbar}
 synthesis:
   method: burmester-finite
   poses:
-  - {x_um: 150.660187, y_um: 253.360187, angle_deg: 29.850157}
-  - {x_um: 139.543827, y_um: 259.181738, angle_deg: 27.791158}
-  - {x_um: 125.984198, y_um: 262.843298, angle_deg: 26.171661}
-  - {x_um: 110.608647, y_um: 264.198453, angle_deg: 24.93883}
+  - {x_um: 301.320374, y_um: 506.720374, angle_deg: 29.850157}
+  - {x_um: 279.087654, y_um: 518.363476, angle_deg: 27.791158}
+  - {x_um: 251.968396, y_um: 525.686596, angle_deg: 26.171661}
+  - {x_um: 221.217294, y_um: 528.396906, angle_deg: 24.93883}
   center_points_um:
-  - [5.0, -3.0]
-  - [325.0, 4.0]
+  - [10.0, -6.0]
+  - [650.0, 8.0]
 layout:
-  scale: auto
+  scale: auto    # a task of positions: auto keeps the poses as given (scale 1) or fails

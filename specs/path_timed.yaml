@@ -6,10 +6,10 @@ mechanism: {kind: fourbar}
 synthesis:
   method: path-timed
   points:
-  - {x_um: 216.6469, y_um: 118.2833, crank_deg: 0.0}
-  - {x_um: 194.9473, y_um: 122.6725, crank_deg: 12.0}
-  - {x_um: 170.9842, y_um: 124.1332, crank_deg: 24.0}
-  - {x_um: 146.0182, y_um: 122.1045, crank_deg: 36.0}
-  crank_pivot_um: [4.0, 3.0]
-  rocker_pivot_um: [326.0, -5.0]
-layout: {scale: auto}
+  - {x_um: 433.2938, y_um: 236.5666, crank_deg: 0.0}
+  - {x_um: 389.8946, y_um: 245.345, crank_deg: 12.0}
+  - {x_um: 341.9684, y_um: 248.2664, crank_deg: 24.0}
+  - {x_um: 292.0364, y_um: 244.209, crank_deg: 36.0}
+  crank_pivot_um: [8.0, 6.0]
+  rocker_pivot_um: [652.0, -10.0]
+layout: {scale: auto}   # a task of positions: auto keeps the points as given (scale 1) or fails

@@ -28,6 +28,8 @@ def summary(design, folder: Path | None) -> str:
     if design.hinges:
         lines.append(f"  drawn at scale {design.scale:g}; {len(design.hinges)} hinges, R "
                      f"{min(h.beam.radius_um for h in design.hinges):.1f}-{max(h.beam.radius_um for h in design.hinges):.1f} µm")
+    if design.scale_note:
+        lines.append(f"  {design.scale_note}")
     failed = [c for c in design.checks if not c.passed]
     lines.append(f"  checks: {len(design.checks) - len(failed)} passed, {len(failed)} failed")
     for c in failed:

@@ -53,7 +53,9 @@ def draw(design, path: Path) -> None:
         az.set_xlabel("x (µm)")
     failed = [c for c in design.checks if not c.passed]
     status = "all checks passed" if not failed else f"{len(failed)} of {len(design.checks)} checks FAILED"
-    ax.set_title(f"{design.name}: {design.kinematics.get('method', '')}, scale {design.scale:g} — {status}", fontsize=10)
+    scaled = f" (motion scaled ×{design.scale:g})" if design.motion_scaled else ""
+    ax.set_title(f"{design.name}: {design.kinematics.get('method', '')}, scale {design.scale:g}{scaled} — {status}",
+                 fontsize=10)
     if design.layout is None and design.prb is not None:
         ax.text(0.02, 0.02, "mask not drawn: " + "; ".join(f"{c.name}: {c.detail}" for c in failed)[:300],
                 transform=ax.transAxes, fontsize=7, color="#b00", wrap=True, va="bottom")

@@ -5,6 +5,7 @@ A method module defines
     synthesize(topology, mechanism, synthesis) -> KinematicsResult
 and optionally
     FIGURES: dict[str, str]                output file name -> "module:function(design, path)"
+    TASK: str                              "angles" when a drawn scale keeps the task (default "positions")
 Adding a method adds a module and a line in METHODS; the pipeline never changes.
 """
 

@@ -32,6 +32,7 @@ from memsyn_cli.kinematics.fourbar import (
 from memsyn_cli.kinematics.fourbar import prb as fourbar_prb
 
 MECHANISMS = ("fourbar", "parallel-platform-3dof")
+TASK = "angles"  # function generation: a drawn scale keeps what the spec asks (memsyn_cli.scale)
 FIGURES = {"function.png": "memsyn_cli.export.finite_plot:function_figure"}
 FIELD = "synthesis.precision_pairs_deg"
 

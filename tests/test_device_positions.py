@@ -1,0 +1,82 @@
+"""Positions are the user's (issue 10): a task of positions is drawn through the spec's µm as given.
+
+Independent values: the positions are read from the spec files themselves (YAML), not from the
+design; the drawn ones from the mask's marker polygons and the drawn PRB configurations.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from shapely.geometry import Polygon
+
+ROOT = Path(__file__).parents[1]
+
+
+def _given(name: str) -> np.ndarray:
+    syn = yaml.safe_load((ROOT / "specs" / name).read_text())["synthesis"]
+    rows = syn.get("poses") or syn.get("points")
+    return np.array([[r["x_um"], r["y_um"]] for r in rows])
+
+
+@pytest.mark.parametrize("name", ["guidance_5pose.yaml", "path_timed.yaml"])
+def test_drawn_through_the_given_positions(cli, tmp_path, name):
+    """Drawn coordinates equal the spec's to 0.01 µm (or the run fails with exit 1)."""
+    code, out, _ = cli("synth", ROOT / "specs" / name, "-o", tmp_path, "--formats", "json")
+    d = json.loads(next(tmp_path.glob("*/design.json")).read_text())
+    if code == 1:  # allowed only as an honest failure at the given size, never a rescaled drawing
+        assert d["scale"] == 1 and d["layout"] is None, out
+        return
+    assert code == 0, out
+    given = _given(name)
+    assert d["scale"] == 1 and not d["motion_scaled"] and d["scale_note"] is None
+    (point,) = d["prb"]["points_um"]
+    drawn = np.array([c[point] for c in d["prb"]["configurations"]]) * d["scale"]
+    assert np.max(np.hypot(*(drawn - given).T)) <= 0.01
+    marker = [p for p in d["layout"]["layers"]["marker"]["polygons"] if p["tag"] == f"point:{point}"]
+    c = Polygon(marker[0]["exterior"]).centroid
+    ref = given[d["prb"]["reference"]]
+    assert np.hypot(c.x - ref[0], c.y - ref[1]) <= 0.01
+
+
+def _tiny(name: str, factor: float) -> str:
+    """The spec with its positions shrunk by `factor` (hinges no longer fit at the given size)."""
+    spec = yaml.safe_load((ROOT / "specs" / name).read_text())
+    for r in spec["synthesis"].get("poses") or spec["synthesis"]["points"]:
+        r["x_um"] *= factor
+        r["y_um"] *= factor
+    for key in ("crank_pivot_um", "rocker_pivot_um"):
+        if key in spec["synthesis"]:
+            spec["synthesis"][key] = [v * factor for v in spec["synthesis"][key]]
+    spec["synthesis"].pop("center_points_um", None)
+    return yaml.safe_dump(spec)
+
+
+def test_auto_never_rescales_positions(cli, tmp_path):
+    """Poses too small for the hinges: `scale: auto` keeps them (scale 1) and fails, saying what would fit."""
+    spec = tmp_path / "small.yaml"
+    spec.write_text(_tiny("guidance_5pose.yaml", 0.5))
+    code, out, _ = cli("synth", spec, "-o", tmp_path / "out")
+    assert code == 1, out
+    d = json.loads((tmp_path / "out" / "guidance_5pose" / "design.json").read_text())
+    assert d["scale"] == 1 and d["layout"] is None
+    (sc,) = [c for c in d["checks"] if c["name"] == "scale"]
+    assert not sc["passed"]
+    assert "larger poses: the spec's positions × 2 pass" in sc["detail"], sc["detail"]
+    assert "shallower etch" in sc["detail"] and "thinnest line" in sc["detail"]
+    assert not (tmp_path / "out" / "guidance_5pose" / "mask.gds").exists()
+
+
+def test_explicit_scale_on_positions_says_so(cli, tmp_path):
+    """A number the spec gives is honoured on a task of positions, and the outputs say the motion is scaled."""
+    spec = tmp_path / "scaled.yaml"
+    spec.write_text(_tiny("guidance_5pose.yaml", 0.5).replace("scale: auto", "scale: 2"))
+    code, out, _ = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json")
+    assert code == 0, out
+    d = json.loads((tmp_path / "out" / "guidance_5pose" / "design.json").read_text())
+    assert d["scale"] == 2 and d["motion_scaled"] and "×2" in d["scale_note"]
+    assert "motion is scaled ×2" in out
