@@ -119,7 +119,7 @@ def test_tangent_is_consistent():
     K = np.zeros((n, n))
     for j in range(n):
         for i in range(max(0, j - 5), min(n, j + 6)):
-            K[i, j] = ab[5 + i - j, j]
+            K[i, j] = ab[10 + i - j, j]  # gbsv layout: 2 kl + ku + i - j
     h = 1e-6
     Kfd = np.empty((n, n))
     for j in range(n):

@@ -121,68 +121,167 @@ def _wrap(a):
 
 
 class _Model:
-    """Element kinematics and banded assembly for one mesh (built once per solve)."""
+    """Element kinematics and banded assembly for one mesh (built once per solve).
+
+    The element loop is vectorised: each Newton iteration evaluates every element's force
+    vector and tangent with a fixed, small number of array operations (no per-element Python).
+    """
 
     def __init__(self, m: Mesh):
         self.m = m
         n = m.elements
-        d0 = np.diff(m.X, axis=0)
+        self.el = Elements(m)
+        self.ndof = 3 * n  # node 0 clamped
+        gl = (3 * np.arange(n)[:, None] + np.arange(6)[None, :]) - 3  # free dof index per element dof
+        ii, jj = np.meshgrid(np.arange(6), np.arange(6), indexing="ij")
+        rows, cols = gl[:, ii], gl[:, jj]
+        keep = ((rows >= 0) & (cols >= 0)).ravel()
+        # gbsv's band layout with room for the fill-in: ab[2 kl + ku + i - j, j], kl = ku = 5;
+        # entries of the clamped node go to one extra bin, dropped after the sum
+        self.kidx = np.where(keep, ((10 + rows - cols) * self.ndof + cols).ravel(), 16 * self.ndof)
+
+    def forces(self, U: np.ndarray, tangent: bool):
+        """Internal force vector (free dofs) and, if asked, the banded tangent (gbsv layout, 16 rows),
+        at nodal state U (n+1, 3)."""
+        st = self.el.evaluate(self.m.X, U)
+        f = self.assemble_force(st)
+        return f, st.N, (st.M1, st.M2), self.band(st) if tangent else None
+
+    def assemble_force(self, st: "ElementState") -> np.ndarray:
+        F = np.zeros((len(st.fe) + 1, 3))
+        F[:-1] += st.fe[:, :3]
+        F[1:] += st.fe[:, 3:]
+        return F[1:].ravel()
+
+    def band(self, st: "ElementState") -> np.ndarray:
+        Ke = self.el.tangent(st)
+        return np.bincount(self.kidx, Ke.ravel(), minlength=16 * self.ndof + 1)[:-1].reshape(16, self.ndof)
+
+
+@dataclass(frozen=True)
+class ElementState:
+    fe: np.ndarray  # (E, 6) element end forces, global axes
+    N: np.ndarray  # (E,) axial force
+    M1: np.ndarray  # (E,) end moments
+    M2: np.ndarray
+    c: np.ndarray  # current chord direction and length
+    s: np.ndarray
+    l: np.ndarray
+    q: np.ndarray  # (M1 + M2)/l, the shear force
+
+
+def _ke_pattern() -> np.ndarray:
+    """(7, 36): how T_xx, T_xy, T_yy, v_x, v_y, k11, k12 fill an element tangent (see Elements)."""
+    P = np.zeros((7, 6, 6))
+    t, sg, ax = (0, 1, 3, 4), (1, 1, -1, -1), (0, 1, 0, 1)
+    tix = {(0, 0): 0, (0, 1): 1, (1, 0): 1, (1, 1): 2}
+    for i, si, ai in zip(t, sg, ax):
+        for j, sj, aj in zip(t, sg, ax):
+            P[tix[ai, aj], i, j] = si * sj
+        for rot in (2, 5):
+            P[3 + ai, rot, i] = P[3 + ai, i, rot] = -si
+    P[5, 2, 2] = P[5, 5, 5] = 1.0
+    P[6, 2, 5] = P[6, 5, 2] = 1.0
+    return P.reshape(7, 36)
+
+
+_KE_PATTERN = _ke_pattern()
+
+
+class Elements:
+    """The co-rotational element law of a set of straight elements, vectorised over the elements.
+
+    Element e joins nodes e and e+1 of a chain (`X` (n+1, 2) reference coordinates); callers with
+    other connectivities pass the two end nodes of every element as separate chains of length 2
+    through `evaluate_pairs`. Returns the element end forces fe (E, 6) = Bᵀ(N, M1, M2) and, if
+    asked, the consistent tangents Ke (E, 6, 6) of the module docstring.
+    """
+
+    def __init__(self, m: Mesh, X0a=None, X0b=None):
+        a = m.X[:-1] if X0a is None else X0a
+        b = m.X[1:] if X0b is None else X0b
+        d0 = b - a
         self.l0 = np.hypot(d0[:, 0], d0[:, 1])
+        self.l0sq = self.l0**2
         self.b0 = np.arctan2(d0[:, 1], d0[:, 0])
         phi = 12.0 * m.EI / (m.GA * self.l0**2)
         k = m.EI / (self.l0 * (1.0 + phi))
-        self.kb = np.stack([np.stack([k * (4 + phi), k * (2 - phi)], -1), np.stack([k * (2 - phi), k * (4 + phi)], -1)], -2)
+        self.k11, self.k12 = k * (4 + phi), k * (2 - phi)
         self.ka = m.EA / self.l0
-        self.ndof = 3 * n  # node 0 clamped
-        gl = (3 * np.arange(n)[:, None] + np.arange(6)[None, :]) - 3  # free dof index per element dof
-        self.gl = gl
-        ii, jj = np.meshgrid(np.arange(6), np.arange(6), indexing="ij")
-        rows, cols = gl[:, ii], gl[:, jj]
-        keep = (rows >= 0) & (cols >= 0)
-        self.kmask = keep
-        self.kidx = ((5 + rows - cols) * self.ndof + cols)[keep]  # LAPACK band: ab[ku + i - j, j]
-        self.fmask = gl >= 0
-        self.fidx = gl[self.fmask]
+        self.EA, self.EI = m.EA, m.EI
 
-    def forces(self, U: np.ndarray, tangent: bool):
-        """Internal force vector (free dofs) and, if asked, the banded tangent, at nodal state U (n+1, 3)."""
-        m = self.m
-        x = m.X + U[:, :2]
-        d = np.diff(x, axis=0)
-        l = np.hypot(d[:, 0], d[:, 1])
-        c, s = d[:, 0] / l, d[:, 1] / l
+    def evaluate(self, X, U) -> "ElementState":
+        """Chain connectivity: element e from node e to node e+1."""
+        return self.evaluate_pairs(X[:-1] + U[:-1, :2], X[1:] + U[1:, :2], U[:-1, 2], U[1:, 2])
+
+    def evaluate_pairs(self, xa, xb, ta, tb) -> "ElementState":
+        """Current end positions xa, xb (E, 2) and nodal rotations ta, tb (E,) of every element:
+        end forces fe (E, 6) and section forces; `tangent(state)` gives the stiffnesses."""
+        dx, dy = xb[:, 0] - xa[:, 0], xb[:, 1] - xa[:, 1]
+        l = np.sqrt(dx * dx + dy * dy)
+        c, s = dx / l, dy / l
         # Chord angle on the branch nearest to the element's mean nodal rotation: local rotations
         # stay small, so this picks the physical 2π multiple without history (a wrapped θ̄ alone
         # would let Newton land on a node turned by an extra 2π).
-        tm = 0.5 * (U[:-1, 2] + U[1:, 2])
-        alpha = tm + _wrap(np.arctan2(d[:, 1], d[:, 0]) - self.b0 - tm)  # rigid rotation β - β0
-        ul = (l**2 - self.l0**2) / (l + self.l0)
-        t1 = U[:-1, 2] - alpha
-        t2 = U[1:, 2] - alpha
-        N = self.ka * ul
-        M12 = np.einsum("eij,ej->ei", self.kb, np.c_[t1, t2])
-        z = np.zeros_like(c)
-        r = np.stack([-c, -s, z, c, s, z], -1)
-        zz = np.stack([s, -c, z, -s, c, z], -1)
-        g1 = -zz / l[:, None]  # rows 2 and 3 of B
-        g2 = g1.copy()
-        g1[:, 2] += 1.0
-        g2[:, 5] += 1.0
-        M1, M2 = M12[:, 0], M12[:, 1]
-        fe = N[:, None] * r + M1[:, None] * g1 + M2[:, None] * g2  # Bᵀ (N, M1, M2)
-        f = np.bincount(self.fidx, fe[self.fmask], minlength=self.ndof)
-        if not tangent:
-            return f, N, M12, None
-        # K = Vᵀ Q V with V = (r, g1, g2, z): Bᵀ K_l B plus the two geometric terms.
-        V = np.stack([r, g1, g2, zz], 1)
-        Q = np.zeros((len(l), 4, 4))
-        Q[:, 0, 0] = self.ka
-        Q[:, 1:3, 1:3] = self.kb
-        Q[:, 0, 3] = Q[:, 3, 0] = (M1 + M2) / l**2
-        Q[:, 3, 3] = N / l
-        Ke = V.transpose(0, 2, 1) @ (Q @ V)
-        ab = np.bincount(self.kidx, Ke[self.kmask], minlength=11 * self.ndof).reshape(11, self.ndof)
-        return f, N, M12, ab
+        tm = 0.5 * (ta + tb)
+        alpha = tm + _wrap(np.arctan2(dy, dx) - self.b0 - tm)  # rigid rotation β - β0
+        N = self.ka * (l * l - self.l0sq) / (l + self.l0)
+        t1, t2 = ta - alpha, tb - alpha
+        M1 = self.k11 * t1 + self.k12 * t2
+        M2 = self.k12 * t1 + self.k11 * t2
+        q = (M1 + M2) / l
+        fe = np.empty((len(l), 6))
+        fe[:, 0] = -N * c - q * s
+        fe[:, 1] = -N * s + q * c
+        fe[:, 2] = M1
+        fe[:, 3] = -fe[:, 0]
+        fe[:, 4] = -fe[:, 1]
+        fe[:, 5] = M2
+        return ElementState(fe, N, M1, M2, c, s, l, q)
+
+    def tangent(self, st: "ElementState") -> np.ndarray:
+        """Consistent element tangents Ke (E, 6, 6) at a state."""
+        c, s, l, q, N = st.c, st.s, st.l, st.q, st.N
+        # K = Bᵀ K_l B + (z zᵀ/l) N + (r zᵀ + z rᵀ)(M1 + M2)/l², written out: with e = (c, s),
+        # p = (s, -c), the translational dofs (0, 1, 3, 4) carry ±T, T = ka e eᵀ + β p pᵀ - (q/l)(e pᵀ + p eᵀ),
+        # β = 2(k11 + k12)/l² + N/l; the rotations couple through ∓κ p, κ = (k11 + k12)/l; the
+        # rotational block is [[k11, k12], [k12, k11]]. One (E, 7) @ (7, 36) product builds them all.
+        ql = q / l
+        ksum = self.k11 + self.k12
+        beta = 2.0 * ksum / (l * l) + N / l
+        kap = ksum / l
+        cc, ss, cs = c * c, s * s, c * s
+        C = np.empty((len(l), 7))
+        C[:, 0] = self.ka * cc + beta * ss - 2.0 * ql * cs
+        C[:, 1] = (self.ka - beta) * cs - ql * (ss - cc)
+        C[:, 2] = self.ka * ss + beta * cc + 2.0 * ql * cs
+        C[:, 3] = kap * s
+        C[:, 4] = -kap * c
+        C[:, 5] = self.k11
+        C[:, 6] = self.k12
+        return (C @ _KE_PATTERN).reshape(-1, 6, 6)
+
+    def energy(self, N, M1, M2):
+        """Strain energy of every element: N²/(2 ka) + ½ θ̄ᵀ kb θ̄ (θ̄ from the end moments)."""
+        det = self.k11**2 - self.k12**2
+        t1 = (self.k11 * M1 - self.k12 * M2) / det
+        t2 = (-self.k12 * M1 + self.k11 * M2) / det
+        return 0.5 * N * N / self.ka + 0.5 * (M1 * t1 + M2 * t2)
+
+
+_CONTROLLER = []  # one threadpoolctl controller per process: scanning the loaded libraries costs ~0.4 ms
+
+
+def single_thread():
+    """A context limiting BLAS/OpenMP to one thread (DESIGN.md §3): for these small dense or banded
+    systems threading only adds overhead. The library scan is done once per process."""
+    from threadpoolctl import ThreadpoolController
+
+    if not _CONTROLLER:
+        import scipy.linalg  # noqa: F401  load the BLAS libraries before the scan
+
+        _CONTROLLER.append(ThreadpoolController())
+    return _CONTROLLER[0].limit(limits=1)
 
 
 def solve(m: Mesh, wrench, steps: int = 10, factors=None, tol: float = 1e-10, max_iter: int = 30,
@@ -194,56 +293,59 @@ def solve(m: Mesh, wrench, steps: int = 10, factors=None, tol: float = 1e-10, ma
     or a Newton correction below 1e-13·L (the residual's round-off floor is reached).
     """
     from scipy.linalg import lapack
-    from threadpoolctl import threadpool_limits
 
     model = _Model(m)
     n = m.elements
     F = np.zeros(model.ndof)
     F[-3:] = wrench
-    Lc = float(np.sum(model.l0))
+    Lc = float(np.sum(model.el.l0))
     scale = np.tile([1.0, 1.0, 1.0 / Lc], n)
+    dscale = np.tile([1.0 / Lc, 1.0 / Lc, 1.0], n)
     lam_list = np.arange(1, steps + 1) / steps if factors is None else np.asarray(factors, float)
     U = np.zeros((n + 1, 3))
     out, ok, lam_done = [], True, 0.0
+    prev = None  # the converged state before the last one, (U, λ): a secant predictor for the next load
     gbsv = lapack.get_lapack_funcs("gbsv", dtype=np.float64)
-    with threadpool_limits(limits=1):
+    with single_thread():
         for target in lam_list:
             dl, cuts = target - lam_done, 0
             while ok and lam_done < target:
                 lam = target if lam_done + dl >= target - 1e-14 * abs(target) else lam_done + dl
-                Utry, iters, res, conv = _newton(model, U, lam * F, scale, tol, max_iter, gbsv)
+                guess = U if prev is None else U + (U - prev[0]) * ((lam - lam_done) / (lam_done - prev[1]))
+                Utry, iters, res, conv, last = _newton(model, guess, lam * F, scale, dscale, tol, max_iter, gbsv)
+                if not conv and prev is not None:  # the secant overshot: start from the last state
+                    Utry, iters, res, conv, last = _newton(model, U, lam * F, scale, dscale, tol, max_iter, gbsv)
                 if conv:
+                    prev = (U, lam_done)
                     U, lam_done = Utry, lam
                 else:
                     dl, cuts = dl / 2, cuts + 1
                     ok = cuts <= max_cuts
             if not ok:
                 break
-            _, N, M12, _ = model.forces(U, False)
-            out.append(Step(float(target), U.copy(), N, M12[:, 0].copy(), M12[:, 1].copy(), iters, res))
+            N, M12 = last if last is not None else model.forces(U, False)[1:3]
+            out.append(Step(float(target), U.copy(), N, M12[0], M12[1], iters, res))
     return Result(m, tuple(float(v) for v in wrench), tuple(out), ok)
 
 
-def _newton(model: _Model, U0, Fext, scale, tol, max_iter, gbsv):
+def _newton(model: _Model, U0, Fext, scale, dscale, tol, max_iter, gbsv):
+    """Newton at one load; returns (U, iterations, residual, converged, (N, (M1, M2)) or None)."""
     U = U0.copy()
     ref = max(float(np.linalg.norm(Fext * scale)), 1e-300)
-    Lc = 1.0 / scale[2]
-    dscale = np.tile([1.0 / Lc, 1.0 / Lc, 1.0], len(scale) // 3)
     res = math.inf
     for it in range(1, max_iter + 1):
-        f, _, _, ab = model.forces(U, True)
-        R = Fext - f
+        st = model.el.evaluate(model.m.X, U)
+        R = Fext - model.assemble_force(st)
         res = float(np.linalg.norm(R * scale)) / ref
         if res <= tol:
-            return U, it - 1, res, True
-        abx = np.zeros((16, model.ndof))  # gbsv: 2 kl + ku + 1 rows, the band in the last kl + ku + 1
-        abx[5:] = ab
-        _, _, x, info = gbsv(5, 5, abx, R)
+            return U, it - 1, res, True, (st.N, (st.M1, st.M2))
+        _, _, x, info = gbsv(5, 5, model.band(st), R, overwrite_ab=1)  # the band has gbsv's 2 kl + ku + 1 rows
         if info != 0 or not np.all(np.isfinite(x)):
-            return U, it, res, False
+            return U, it, res, False, None
         U[1:] += x.reshape(-1, 3)
-        # Round-off floors the residual near eps·EA/ref; a correction below 1e-12 of the
-        # length scale (and 1e-12 rad) means the quadratic iteration has reached it.
-        if it > 1 and float(np.max(np.abs(x * dscale))) <= 1e-12:
-            return U, it, res, True
-    return U, max_iter, res, False
+        # Round-off floors the residual near eps·EA/ref. Newton converges quadratically, so once
+        # a correction is below 1e-10 of the length scale (and 1e-10 rad), the error left after it
+        # is of order its square (times the conditioning): the iterate is converged without another evaluation.
+        if it > 1 and float(np.max(np.abs(x * dscale))) <= 1e-10:
+            return U, it, res, True, None
+    return U, max_iter, res, False, None
