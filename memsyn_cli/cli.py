@@ -14,6 +14,7 @@ import typer
 from memsyn_cli import __version__
 from memsyn_cli.commands import hinge as hinge_command
 from memsyn_cli.commands import types as types_command
+from memsyn_cli.commands import validate as validate_command
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False,
                   help="memsyn: from a YAML motion spec to a PRB linkage, flexural hinges and an RIE photomask.")
@@ -71,6 +72,7 @@ def schema(kind: str = typer.Argument("design", help="design (the `synth` spec) 
 # Commands whose bodies live in their own modules (those import only typer at the top).
 hinge_command.register(app)
 types_command.register(app)
+validate_command.register(app)
 
 
 def main() -> None:

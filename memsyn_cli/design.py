@@ -13,6 +13,7 @@ from memsyn_cli.hinges.model import Hinge
 from memsyn_cli.layout.model import Layout
 from memsyn_cli.prb import PrbLinkage
 from memsyn_cli.topology.graph import Topology
+from memsyn_cli.validation.model import Validation
 
 
 class Design(BaseModel):
@@ -30,6 +31,7 @@ class Design(BaseModel):
     hinges: list[Hinge] = Field(default_factory=list)
     layout: Layout | None = None
     design_loop: list[LoopRound] = Field(default_factory=list)  # every round of the design loop, in order
+    validation: Validation | None = None  # kinetostatic validation of the drawn device (issue 9)
     checks: list[Check] = Field(default_factory=list)
 
     @model_validator(mode="after")

@@ -33,4 +33,11 @@ def run(spec: DesignSpec) -> Design:
         if out.drawn is not None and out.drawn.fits:  # never draw overlapping shapes
             design["layout"] = layout.to_layout(kin.prb.scaled(out.scale), out.drawn, spec.layout)
             checks.append(layout.validity(design["layout"]))
+            if spec.validation.enabled:  # how the drawn device really moves (memsyn_cli.validation)
+                from memsyn_cli.validation import validate
+
+                v = validate(kin.prb, out.hinges, resolve(spec.material), spec.process, design["kinematics"], spec,
+                             out.scale)
+                design["validation"] = v
+                checks += v.checks
     return Design(**design, checks=checks)

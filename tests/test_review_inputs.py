@@ -235,7 +235,7 @@ def test_alias_expansion_does_not_hang(hangs):
 
 def test_non_string_key_reports_its_own_line(tmp_path):
     """Regression (adversarial review): the line map stores key '1' as a string, pydantic's loc has int 1: the error lands on line 1."""
-    refused(tmp_path, FOURBAR + "1: 2\n", 9)
+    refused(tmp_path, FOURBAR + "1: 2\n", 10)
 
 
 def test_device_file_as_spec_is_an_input_error(hangs):
@@ -282,7 +282,7 @@ def test_numpy_warnings_do_not_reach_stderr(tmp_path, base, old, new):
 @pytest.mark.parametrize("scale", ["1.0e300"])  # also 1.0e-300
 def test_extreme_layout_scale(tmp_path, scale):
     """Regression (adversarial review): the scaled hinge centre becomes inf/NaN and the internal ArcBeam model raises ValidationError."""
-    refused(tmp_path, FOURBAR + f"layout: {{scale: {scale}}}\n", 9, "layout.scale")
+    refused(tmp_path, FOURBAR + f"layout: {{scale: {scale}}}\n", 10, "layout.scale")
 
 
 @pytest.mark.parametrize("old,new,line,field", [
@@ -298,12 +298,12 @@ def test_polygon_vertex_count_is_bounded(hangs):
     """Regression (adversarial review): nothing caps the chords per arc: layout.arc_tolerance_um 1e-9 (also layout.link_width_um 1e9,
     hinges.radius_um 1e9, hinges.width_um or gap_um 1e6) runs for minutes (killed at 40 s)."""
     r = hangs.result("tolerance")
-    assert_input_error(r, hangs.folder / "tolerance.yaml", 9, "layout.arc_tolerance_um")
+    assert_input_error(r, hangs.folder / "tolerance.yaml", 10, "layout.arc_tolerance_um")
 
 
 def test_tiny_hinge_sweep(tmp_path):
     """Regression (adversarial review): hinges.sweep_deg 1e-9 passes `gt=0`, then 1 - sin(a)/a == 0 in hinges/substitute.size."""
-    refused(tmp_path, FOURBAR + "hinges: {sweep_deg: 1.0e-9}\n", 9, "hinges.sweep_deg")
+    refused(tmp_path, FOURBAR + "hinges: {sweep_deg: 1.0e-9}\n", 10, "hinges.sweep_deg")
 
 
 # --------------------------------------------------------------------------- freudenstein `function:`

@@ -10,6 +10,7 @@ from memsyn_cli.spec.base import Name, Positive, Strict
 from memsyn_cli.spec.material import MaterialSpec, ProcessSpec
 from memsyn_cli.spec.mechanism import Mechanism
 from memsyn_cli.spec.methods import Synthesis
+from memsyn_cli.spec.validation import ValidationSpec
 
 
 class HingeDesignSpec(Strict):
@@ -58,3 +59,4 @@ class DesignSpec(Strict):
     process: ProcessSpec = ProcessSpec()
     hinges: HingeDesignSpec = HingeDesignSpec()
     layout: LayoutSpec = LayoutSpec()
+    validation: ValidationSpec = ValidationSpec()  # kinetostatic validation of the drawn device

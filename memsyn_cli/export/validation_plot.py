@@ -1,0 +1,129 @@
+"""validation.png: the kinetostatic validation of the drawn device (memsyn_cli.validation), four panels:
+
+- output (or the guided link's angle) vs input: the spec's target where it has one, the PRB linkage,
+  the device; its error against the PRB (and against the target) on a second axis;
+- actuator load vs input: the device against the PRB springs' Σ kⱼ θⱼ ∂θⱼ/∂u;
+- the device drawn undeformed (grey) and deformed at the two extreme steps;
+- strain along each beam at its worst step, with the material limit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from memsyn_cli.export.figure import figure
+
+DEFORMED = ("tab:blue", "tab:red")
+
+
+def _moved(poly: np.ndarray, pose, ref) -> np.ndarray:
+    ux, uy, th = pose
+    c, s = math.cos(th), math.sin(th)
+    d = poly - ref
+    return ref + np.array([ux, uy]) + d @ np.array([[c, s], [-s, c]])
+
+
+def draw(design, path) -> None:
+    v = design.validation
+    fig = figure(figsize=(13, 9.5), dpi=110)
+    axs = fig.subplots(2, 2)
+    c = v.curves
+    x = np.asarray(c["input_deg"])
+    inside = np.asarray(c["in_motion"], bool)
+    lo, hi = v.motion_range_deg
+
+    # 1. output vs input
+    ax = axs[0, 0]
+    dev = np.asarray(c["output_rotation_deg"]["device"])
+    prb = np.asarray(c["output_rotation_deg"]["prb"])
+    ax.plot(x, prb, "k-", lw=2, label="PRB linkage")
+    ax.plot(x, dev, "o-", color="tab:blue", ms=3, lw=1.2, label="device (beam model)")
+    tgt = c.get("target_error_deg")
+    if tgt is not None:
+        te = np.array([np.nan if e is None else e for e in tgt], float)
+        target = dev - te
+        ok = np.isfinite(target)
+        style = "--" if ok.sum() > 0.5 * len(ok) else "s"
+        ax.plot(x[ok], target[ok], style, color="tab:green", ms=6, mfc="none", label="spec target")
+    ax.axvspan(lo, hi, color="0.93", zorder=0, label="synthesised motion")
+    ax.set_xlabel("input rotation from the drawn configuration (°)")
+    ax.set_ylabel(f"rotation of link {c['output_link']} (°)")
+    ax2 = ax.twinx()
+    ax2.plot(x, np.asarray(c["output_error_deg"]), ":", color="tab:red", label="device − PRB (right)")
+    if tgt is not None:
+        ax2.plot(x[ok], te[ok], "x", color="tab:purple", label="device − target (right)")
+    ax2.set_ylabel("error (°)")
+    h1, l1 = ax.get_legend_handles_labels()
+    h2, l2 = ax2.get_legend_handles_labels()
+    ax.legend(h1 + h2, l1 + l2, fontsize=8, loc="best")
+    err = v.target_error_deg_max if v.target_error_deg_max is not None else v.function_error_deg_max
+    title = "output vs input"
+    if v.target_error_deg_max is not None:
+        title += f": target error {v.target_error_deg_max:.3g}°"
+    elif v.path_error_um_max is not None:
+        title += f": guided point {v.path_error_um_max:.3g} µm from the PRB's"
+    elif err is not None:
+        title += f": {err:.3g}° from the PRB"
+    ax.set_title(title, fontsize=10)
+
+    # 2. load vs input
+    ax = axs[0, 1]
+    ld = np.asarray(c["load"]["device"], float)
+    lp = np.asarray(c["load"]["prb"], float)
+    names = c["inputs"]
+    for k, name in enumerate(names):
+        col = f"C{k}"
+        ax.plot(x, lp[:, k], "-", color=col, lw=2, alpha=0.5, label=f"PRB springs, {name}")
+        ax.plot(x, ld[:, k], "o", color=col, ms=3, label=f"device, {name}")
+    ax.axvspan(lo, hi, color="0.93", zorder=0)
+    ax.set_xlabel("input rotation from the drawn configuration (°)")
+    ax.set_ylabel(f"actuator load ({c['load']['unit']})")
+    r = v.torque_ratio_to_prb
+    ax.set_title(f"{v.actuation}-driven: device / PRB load " + (f"{r[0]:.2f}…{r[1]:.2f}" if r else "n/a"),
+                 fontsize=10)
+    ax.legend(fontsize=8, loc="best")
+
+    # 3. deformed device
+    ax = axs[1, 0]
+    refs = {n: np.asarray(p) for n, p in v.shapes["refs"].items()}
+    polys = []
+    if design.layout is not None and "device" in design.layout.layers:
+        polys = [(p.tag, np.asarray(p.exterior)) for p in design.layout.layers["device"].polygons]
+    for tag, pts in polys:
+        ax.fill(pts[:, 0], pts[:, 1], color="0.8", lw=0)
+    ax.plot([], [], "s", color="0.8", label="drawn (undeformed)")
+    ends = [v.shapes["steps"][0], v.shapes["steps"][-1]]
+    for col, i in zip(DEFORMED, ends):
+        poses = v.shapes["bodies"][str(i)]
+        for tag, pts in polys:
+            if tag.startswith("link:") and tag[5:] in poses:
+                mv = _moved(pts, poses[tag[5:]], refs[tag[5:]])
+                ax.plot(*np.r_[mv, mv[:1]].T, "-", color=col, lw=0.6)
+        for joint, xy in v.shapes["beams"][str(i)].items():
+            xy = np.asarray(xy)
+            ax.plot(xy[:, 0], xy[:, 1], "-", color=col, lw=1.6)
+        ax.plot([], [], "-", color=col, label=f"deformed at input {x[i]:+.1f}°")
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (µm)")
+    ax.set_ylabel("y (µm)")
+    ax.set_title("device at the extreme steps (links outlined, beams as centrelines)", fontsize=10)
+    ax.legend(fontsize=8, loc="best")
+
+    # 4. strain along each beam
+    ax = axs[1, 1]
+    for k, h in enumerate(v.hinges):
+        s = np.asarray(h.beam_s_um)
+        ax.plot(s / s[-1] if len(s) else s, np.asarray(h.strain_along_beam) * 100, "-", color=f"C{k}",
+                label=f"{h.joint}: peak {h.peak_strain:.3%} at input {x[h.peak_step]:+.1f}°")
+    ax.axhline(v.strain_limit * 100, color="k", ls="--", label=f"limit {v.strain_limit:.2%}")
+    ax.set_xlabel("position along the beam (fraction of its length, from its start end)")
+    ax.set_ylabel("peak strain in the section (%)")
+    ax.set_title("strain along each beam at its worst step (axial + bending)", fontsize=10)
+    ax.legend(fontsize=8, loc="best")
+    fig.suptitle(f"{design.name}: kinetostatic validation ({v.method}, {v.steps} steps); "
+                 f"min gap {v.min_gap_um:.2f} µm" + (f", contact at {v.contact.joint}" if v.contact else ""),
+                 fontsize=11)
+    fig.tight_layout()
+    fig.savefig(path)

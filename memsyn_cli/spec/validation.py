@@ -1,0 +1,40 @@
+"""The `validation:` section of a spec: how the drawn device is driven in the kinetostatic check
+(seed §3 step 4; memsyn_cli.validation)."""
+
+from __future__ import annotations
+
+from typing import Literal
+
+from pydantic import Field, StrictBool, StrictInt, model_validator
+
+from memsyn_cli.spec.base import Finite, Positive, Strict
+
+
+class ForceActuator(Strict):
+    """A linear actuator: a force along a fixed direction at a named joint or point of a link."""
+
+    link: str = Field(min_length=1, max_length=120)  # a PRB link name (e.g. input)
+    point: str = Field(min_length=1, max_length=120)  # a joint or named point on that link (e.g. L)
+    direction_deg: Finite  # direction of the force in the layout frame, from +x
+
+
+class ValidationSpec(Strict):
+    """Kinetostatic validation of the drawn device (co-rotational beams, rigid links, anchored ground)."""
+
+    enabled: StrictBool = True
+    # torque: a pure input torque, the input link's pivot free to move as its hinge allows (default);
+    # rotation: the input rotation prescribed about the PRB pivot (adds a pivot reaction the device lacks);
+    # force: a linear actuator force at `force.point` of `force.link` along `force.direction_deg`
+    actuation: Literal["torque", "rotation", "force"] = "torque"
+    force: ForceActuator | None = None
+    steps: StrictInt = Field(40, ge=4, le=2000)  # load steps over the whole range
+    range_margin: Positive | None = Field(None, ge=1.0, le=10.0)  # × the motion's input range; default hinges.range_margin
+    elements_per_beam: StrictInt = Field(16, ge=16, le=512)  # co-rotational elements of each hinge beam
+
+    @model_validator(mode="after")
+    def _force(self):
+        if self.actuation == "force" and self.force is None:
+            raise ValueError("actuation force needs `force: {link, point, direction_deg}`")
+        if self.actuation != "force" and self.force is not None:
+            raise ValueError("`force` is only read with actuation: force")
+        return self

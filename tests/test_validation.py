@@ -1,0 +1,198 @@
+"""Kinetostatic validation of drawn designs (memsyn_cli.validation): energy balance on a real device,
+the checks going red where the examples fail, actuation options, `memsyn validate` and `synth`."""
+
+import json
+import math
+
+import numpy as np
+import pytest
+
+from tests.conftest import ROOT
+
+
+def spec_of(name: str, **validation):
+    from memsyn_cli.spec.design import DesignSpec
+    from memsyn_cli.spec.loader import load
+
+    spec, _ = load(ROOT / "specs" / f"{name}.yaml", DesignSpec)
+    v = spec.validation.model_copy(update={"enabled": True, **validation})
+    return spec.model_copy(update={"validation": type(spec.validation).model_validate(v.model_dump())})
+
+
+@pytest.fixture(scope="module")
+def fourbar():
+    """specs/fourbar_function.yaml drawn (validation off in the spec: run here on its stage results)."""
+    from memsyn_cli.pipeline import run
+
+    spec = spec_of("fourbar_function")
+    return spec, run(spec.model_copy(update={"validation": spec.validation.model_copy(update={"enabled": False})}))
+
+
+def validate(spec, design, **kw):
+    from memsyn_cli.mechanics.materials import resolve
+    from memsyn_cli.validation import validate as v
+
+    if kw:
+        spec = spec.model_copy(update={"validation": spec.validation.model_validate(
+            {**spec.validation.model_dump(), **kw})})
+    return v(design.prb, design.hinges, resolve(spec.material), spec.process, design.kinematics, spec, design.scale)
+
+
+def test_energy_balance_on_a_drawn_fourbar(fourbar):
+    """∫ T dφ along the torque-driven path = the beams' strain energy (a conservative system), to 1e-6.
+    The work is integrated with the Hermite rule on the solver's exact dT/dφ (error O(h⁴)): halving
+    the step must cut its difference to the energy by about 16, which shows it converged."""
+    from memsyn_cli.mechanics.materials import resolve
+    from memsyn_cli.validation import analysis as an
+
+    spec, design = fourbar
+    drawn = design.prb.scaled(design.scale)
+    r = an.roles(drawn, "freudenstein")
+    m = an.build(drawn, design.hinges, resolve(spec.material), spec.process.depth_um, spec.validation, r)
+    gaps = []
+    for n in (20, 40):
+        samples, ok = an.march(m, np.linspace(0.0, math.radians(30.0), n + 1))
+        assert ok
+        t = np.array([s.t for s in samples])
+        T = np.array([s.state.lam[0] for s in samples])
+        dT = np.array([s.state.dlam_du[0, 0] for s in samples])
+        h = np.diff(t)
+        work = float(np.sum(h / 2 * (T[1:] + T[:-1]) + h**2 / 12 * (dT[:-1] - dT[1:])))
+        energy = m.device.energy(samples[-1].state)
+        gaps.append(abs(work - energy) / energy)
+    assert gaps[1] <= 1e-6
+    assert gaps[0] / gaps[1] >= 8 or gaps[1] <= 1e-9
+
+
+def test_the_fourbar_example_fails_strain_and_contact(fourbar):
+    """specs/fourbar_function.yaml today: strain above the limit, the L gap closes inside the motion."""
+    spec, design = fourbar
+    v = validate(spec, design)
+    c = {k.name: k for k in v.checks}
+    assert c["validation-converged"].passed
+    assert not c["validation-strain"].passed and c["validation-strain"].location == "L"
+    assert v.peak_strain_max > 0.005
+    assert not c["validation-contact"].passed and v.contact.joint == "L"
+    assert c["validation-target"].passed and v.target_error_deg_max < 1.0
+    # the joint's gap: trench − |pin centre − socket centre|, the first closing one is reported
+    L = next(h for h in v.hinges if h.joint == "L")
+    assert L.min_gap_um == pytest.approx(5.0 - L.joint_separation_um_max, abs=1e-9)
+    assert v.min_gap_um <= 0 and v.curves["gap_um"]["L"][v.contact.step] <= 0
+    # design.json's contract keys
+    keys = {"method", "actuation", "steps", "function_error_deg_max", "target_error_deg_max", "path_error_um_max",
+            "pose_angle_error_deg_max", "input_torque_uNum_max", "torque_ratio_to_prb", "peak_strain_max",
+            "min_gap_um", "contact", "hinges"}
+    dumped = json.loads(v.model_dump_json())
+    assert keys <= set(dumped) and "checks" not in dumped
+    assert {"joint", "rotation_deg_range", "peak_strain", "center_drift_um_max"} <= set(dumped["hinges"][0])
+
+
+def test_the_strain_check_uses_the_material_limit(fourbar):
+    from memsyn_cli.spec.material import MaterialSpec
+
+    spec, design = fourbar
+    loose = spec.model_copy(update={"material": MaterialSpec(strain_limit=0.01)})
+    c = {k.name: k for k in validate(loose, design).checks}
+    assert c["validation-strain"].passed
+
+
+def test_a_target_outside_the_budget_fails():
+    """specs/function_log10.yaml: the device near its dead point turns its output far less than the
+    linkage (the issue measured 6.4–6.8°); budget synthesis.max_structural_error_deg = 1°."""
+    from memsyn_cli.pipeline import run
+
+    spec = spec_of("function_log10")
+    design = run(spec)
+    v = design.validation
+    c = {k.name: k for k in v.checks}
+    assert not c["validation-target"].passed
+    assert 5.5 <= v.target_error_deg_max <= 8.0
+    assert v.torque_ratio_to_prb[0] < 0.5  # the device needs far less torque than the PRB springs at that end
+    assert not design.passed
+    # the same design with a budget it meets
+    syn = spec.synthesis.model_copy(update={"max_structural_error_deg": 10.0})
+    c = {k.name: k for k in run(spec.model_copy(update={"synthesis": syn})).validation.checks}
+    assert c["validation-target"].passed
+
+
+def test_actuation_options_run(fourbar):
+    spec, design = fourbar
+    rot = validate(spec, design, actuation="rotation", steps=8)
+    force = validate(spec, design, actuation="force", steps=8,
+                     force={"link": "input", "point": "L", "direction_deg": 135.0})
+    assert rot.converged and force.converged and force.input_force_uN_max > 0
+    assert rot.input_torque_uNum_max > 0 and force.input_torque_uNum_max is None
+    torque = validate(spec, design, steps=8)
+    # a pivot held at the PRB joint moves the output closer to the linkage than a free one
+    assert rot.function_error_deg_max < torque.function_error_deg_max
+
+
+def test_force_actuator_must_name_a_point_of_its_link(fourbar):
+    from memsyn_cli.errors import InputError
+
+    spec, design = fourbar
+    with pytest.raises(InputError) as e:
+        validate(spec, design, actuation="force", force={"link": "input", "point": "E", "direction_deg": 0.0})
+    assert e.value.field == "validation.force.point"
+
+
+def test_guidance_example_passes_and_writes_its_picture(cli, tmp_path):
+    code, out, err = cli("synth", ROOT / "specs" / "guidance_5pose.yaml", "-o", tmp_path, "-q")
+    assert code == 0, out + err
+    d = json.loads((tmp_path / "guidance_5pose" / "design.json").read_text())
+    v = d["validation"]
+    assert v["path_error_um_max"] < 10 and v["target_error_um_max"] is not None
+    assert {c["name"] for c in d["checks"]} >= {"validation-strain", "validation-contact", "validation-converged"}
+    assert (tmp_path / "guidance_5pose" / "validation.png").stat().st_size > 10_000
+
+
+def test_validate_command(cli, tmp_path):
+    spec = tmp_path / "f.yaml"
+    text = (ROOT / "specs" / "fourbar_function.yaml").read_text().replace("validation: {enabled: false}", "")
+    spec.write_text(text)
+    code, out, _ = cli("synth", spec, "-o", tmp_path / "a", "--formats", "json")
+    assert code == 1 and "FAILED validation-contact" in out
+    saved = tmp_path / "a" / "fourbar-function" / "design.json"
+    d = json.loads(saved.read_text())
+    d.pop("validation")
+    d["checks"] = [c for c in d["checks"] if not c["name"].startswith("validation-")]
+    bare = tmp_path / "bare.json"
+    bare.write_text(json.dumps(d))
+    code, out, _ = cli("validate", bare, "-o", tmp_path / "b")
+    assert code == 1 and "FAILED validation-strain" in out
+    again = json.loads((tmp_path / "b" / "design.json").read_text())
+    assert again["validation"]["peak_strain_max"] == pytest.approx(
+        json.loads(saved.read_text())["validation"]["peak_strain_max"], rel=1e-9)
+    assert sum(c["name"] == "validation-strain" for c in again["checks"]) == 1
+    assert (tmp_path / "b" / "validation.png").exists()
+    # bad input: exit 2, one line, nothing written
+    (tmp_path / "junk.json").write_text("{")
+    code, _, err = cli("validate", tmp_path / "junk.json", "-o", tmp_path / "c")
+    assert code == 2 and err.startswith("error: ") and len(err.strip().splitlines()) == 1
+    assert not (tmp_path / "c").exists()
+
+
+def test_spec_force_needs_its_actuator(cli, tmp_path):
+    spec = tmp_path / "s.yaml"
+    spec.write_text((ROOT / "specs" / "fourbar_function.yaml").read_text().replace(
+        "validation: {enabled: false}", "validation: {actuation: force}"))
+    code, _, err = cli("synth", spec, "-o", tmp_path / "o")
+    assert code == 2 and "validation" in err and not (tmp_path / "o" / "fourbar-function").exists()
+
+
+def test_a_device_that_stops_following_fails_the_run(fourbar, monkeypatch):
+    """Where Newton cannot find an equilibrium (even with cut steps) the range ends there and
+    `validation-converged` fails."""
+    from memsyn_cli.validation import frame
+
+    spec, design = fourbar
+    real = frame.Device.solve
+
+    def stuck(self, u, q0, lam0, **kw):
+        return None if abs(u[0]) > 0.2 else real(self, u, q0, lam0, **kw)
+
+    monkeypatch.setattr(frame.Device, "solve", stuck)
+    v = validate(spec, design, steps=8)
+    c = {k.name: k for k in v.checks}
+    assert not c["validation-converged"].passed and not v.converged
+    assert v.input_range_deg[1] < math.degrees(0.2) + 1e-9
