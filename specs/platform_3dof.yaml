@@ -14,8 +14,8 @@ process:
   depth_um: 50
 layout:
   scale: auto                    # Table 2's 22-36 µm links are too short for RIE hinges: draw at the smallest scale that fits
-# Kinetostatic validation (memsyn_cli.validation) of today's drawn device, driven at A0, K and A0_r: the platform
-# angle misses the precision pairs by up to 9.4° (budget 1°), the tip M strays up to 66 µm from the PRB's, and
-# the joint K_r pin–socket gap closes at input +6.9° inside the motion. Off until the design loop (issue 10)
-# re-enables it.
+# Kinetostatic validation (memsyn_cli.validation, torques at A0, K and A0_r) of today's drawn device: the
+# platform angle misses the precision pairs by up to 9.5° (budget 1°), the tip M strays 53 µm from the PRB's,
+# peak strain 0.54% (limit 0.5%), and the joint K_r pin–socket gap closes at input +8.8°, inside the motion.
+# Off until it is re-enabled by the design loop (issue 10).
 validation: {enabled: false}

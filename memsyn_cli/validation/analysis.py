@@ -248,12 +248,17 @@ def targets(spec, kinematics: dict, m: Model, r: Roles, scale: float, samples: l
     at_conf = [int(np.argmin(np.abs(t - c))) for c in conf_t]
     if syn.method == "freudenstein" and r.kind == "fourbar":
         D, L, E, M = (np.asarray(ref[k]) for k in "DLEM")
-        phi0, psi0 = math.atan2(*(L - D)[::-1]), math.atan2(*(E - M)[::-1])
+        # link angles = the function's angles + offsets (π for a link the synthesis turned by 180°)
+        off = kinematics.get("link_angle_offset_deg") or {}
+        o_in, o_out = math.radians(off.get("input", 0.0)), math.radians(off.get("output", 0.0))
+        phi0, psi0 = math.atan2(*(L - D)[::-1]) - o_in, math.atan2(*(E - M)[::-1]) - o_out
         psi = psi0 + ang
         if syn.function is not None:
             from memsyn_cli.kinematics.freudenstein import FunctionMap
 
-            fmap = FunctionMap(syn.function)
+            fr_ = kinematics.get("function") or {}
+            starts = [math.radians(fr_[k][0]) if k in fr_ else None for k in ("phi_range_deg", "psi_range_deg")]
+            fmap = FunctionMap(syn.function, *starts)
             mid = 0.5 * (fmap.phis + fmap.phif)
             phi = phi0 + t
             phi = phi + 2 * np.pi * np.round((mid - phi) / (2 * np.pi))
