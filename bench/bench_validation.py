@@ -1,0 +1,133 @@
+"""Kinetostatic validation benchmarks (issue 9): a four-bar at 40 steps (< 0.5 s), the platform
+(< 1 s), the continuum reference of one hinge at about 10k DOF (< 1 s), the 64-element co-rotational
+solve against OpenSeesPy (peer, if installed: `pip install openseespy`), and the long continuum check
+of a whole four-bar under mesh refinement (its agreement with the beam model in the note)."""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+from pathlib import Path
+
+from run import Case
+
+from memsyn_cli.mechanics import beam as B
+from memsyn_cli.mechanics import corotational, materials
+from memsyn_cli.spec.material import MaterialSpec
+
+ROOT = Path(__file__).resolve().parents[1]
+MAT = materials.resolve(MaterialSpec(E_GPa=169.0, G_GPa=79.6))
+SEMI = B.arc((0.0, 0.0), 100.0, -90.0, 180.0, 5.0, 50.0, MAT)
+MESH = corotational.mesh(SEMI, 64)
+
+
+@lru_cache(maxsize=None)
+def staged(name: str):
+    """Stage results of an example (validation off while drawing; it is what is timed)."""
+    from memsyn_cli.pipeline import run
+    from memsyn_cli.spec.design import DesignSpec
+    from memsyn_cli.spec.loader import load
+
+    spec, _ = load(ROOT / "specs" / f"{name}.yaml", DesignSpec)
+    spec = spec.model_copy(update={"validation": spec.validation.model_copy(update={"enabled": False})})
+    design = run(spec)
+    on = spec.model_copy(update={"validation": spec.validation.model_copy(update={"enabled": True})})
+    return on, design, materials.resolve(spec.material)
+
+
+def validate(name: str):
+    from memsyn_cli.validation import validate as v
+
+    spec, d, mat = staged(name)
+    return v(d.prb, d.hinges, mat, spec.process, d.kinematics, spec, d.scale)
+
+
+def continuum_hinge():
+    from memsyn_cli.validation.continuum import hinge_linear
+
+    return hinge_linear((0.0, 0.0), 100.0, 2.0, -90.0, 180.0, 169e3, 0.22, 50.0, across=4)
+
+
+def corot64():
+    return corotational.solve(MESH, (0.0, 0.0, 1.0e5), steps=10)
+
+
+def opensees64():
+    """The same arc, 64 corotational elasticBeamColumn elements, 10 load steps of Newton."""
+    import ctypes
+    import importlib.util
+    import os
+
+    spec = importlib.util.find_spec("openseespylinux")
+    if spec is None:
+        raise ImportError("openseespy")
+    lib = os.path.join(spec.submodule_search_locations[0], "lib")
+    for name in ("libquadmath.so.0", "libgfortran.so.4", "libblas.so.3", "liblapack.so.3", "libgomp.so.1"):
+        if os.path.exists(os.path.join(lib, name)):  # its wheel ships them but does not find them itself
+            ctypes.CDLL(os.path.join(lib, name), mode=ctypes.RTLD_GLOBAL)
+    import openseespylinux.opensees as ops
+
+    ops.wipe()
+    ops.model("basic", "-ndm", 2, "-ndf", 3)
+    for i, (x, y) in enumerate(MESH.X):
+        ops.node(i + 1, float(x), float(y))
+    ops.fix(1, 1, 1, 1)
+    ops.geomTransf("Corotational", 1)
+    for e in range(MESH.elements):
+        ops.element("elasticBeamColumn", e + 1, e + 1, e + 2, float(MESH.EA[e]), 1.0, float(MESH.EI[e]), 1)
+    ops.timeSeries("Linear", 1)
+    ops.pattern("Plain", 1, 1)
+    ops.load(len(MESH.X), 0.0, 0.0, 1.0e5)
+    ops.system("BandGeneral")
+    ops.numberer("Plain")
+    ops.constraints("Plain")
+    ops.test("NormDispIncr", 1e-12, 30, 0)
+    ops.algorithm("Newton")
+    ops.integrator("LoadControl", 0.1)
+    ops.analysis("Static")
+    ops.analyze(10)
+    return [ops.nodeDisp(len(MESH.X), k) for k in (1, 2, 3)]
+
+
+def continuum_fourbar():
+    """specs/fourbar_function.yaml turned 20° by a pure torque: beam model vs continuum at 1 and 2
+    (then 3) quadratic elements across each beam."""
+    import numpy as np
+
+    from memsyn_cli.validation import analysis as an
+    from memsyn_cli.validation import continuum as ct
+
+    spec, d, mat = staged("fourbar_function")
+    drawn = d.prb.scaled(d.scale)
+    m = an.build(drawn, d.hinges, mat, spec.process.depth_um, spec.validation, an.roles(drawn, "freudenstein"))
+    target = math.radians(20.0)
+    st = an.march(m, np.linspace(0.0, target, 5))[0][-1].state
+    out = m.index["output"]
+    rows = []
+    for across in (1, 2, 3):
+        fb = ct.fourbar_from(drawn, d.hinges, mat.E_MPa, mat.nu, spec.process.depth_um, across=across)
+        lines, base = [], 0
+        for bl in m.device.beams:
+            n = len(bl.mesh.X)
+            lines.append((bl.mesh.X, st.nodes[base:base + n]))
+            base += n
+        fb.guess(st.q[:3 * m.bodies.n].reshape(-1, 3), lines)
+        bodies, torque = fb.solve(target)
+        rows.append((across, fb.n, math.degrees(st.q[3 * out + 2] - bodies[out, 2]), st.lam[0] / torque - 1))
+    return rows
+
+
+CASES = [
+    Case(name="validation.fourbar_40steps", run=lambda: validate("fourbar_function"), target_s=0.5, repeat=3,
+         setup=lambda: staged("fourbar_function"),
+         note=lambda v: f"{v.steps} steps, target err {v.target_error_deg_max:.3f}°, strain {v.peak_strain_max:.3%}"),
+    Case(name="validation.platform", run=lambda: validate("platform_3dof"), target_s=1.0, repeat=3,
+         setup=lambda: staged("platform_3dof"),
+         note=lambda v: f"{v.steps} steps, target err {v.target_error_deg_max:.2f}°, M {v.path_error_um_max:.1f} µm"),
+    Case(name="validation.continuum_hinge_11kdof", run=continuum_hinge, target_s=1.0, repeat=3,
+         note=lambda h: f"{h.dofs} dofs, k/k_beam = {h.stiffness_uNum_per_rad / (169e3 * 50 * 8 / 12 / (math.pi * 100)):.6f}"),
+    Case(name="validation.corotational_64el_10steps", run=corot64, repeat=20, peer=opensees64, peer_name="OpenSeesPy",
+         note=lambda r: f"tip rotation {r.steps[-1].tip[2]:.8f} rad"),
+    Case(name="validation.continuum_fourbar_refinement", run=continuum_fourbar, repeat=1,
+         note=lambda rows: "; ".join(f"{a} across ({n} dof): Δout {e:+.4f}°, Δtorque {t:+.2%}" for a, n, e, t in rows)),
+]
