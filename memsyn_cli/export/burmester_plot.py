@@ -32,8 +32,8 @@ def _cubic_polylines(k: dict, n: int = 4000, r_max: float = 1e5) -> list[np.ndar
     return [seg for seg in np.split(z, cut + 1) if len(seg) > 1]
 
 
-def draw(design, path) -> None:
-    from memsyn_cli.export.figure import figure
+def draw(design, path=None):
+    from memsyn_cli.export.figure import box_of, clip_to, figure, save, set_box
     from memsyn_cli.kinematics.burmester_infinitesimal import (
         coupler_path,
         crank_interval_closes,
@@ -61,18 +61,27 @@ def draw(design, path) -> None:
     wide = 3 * rng if crank_interval_closes(fb, phi0, 3 * rng) else rng
     phis = phi0 + np.linspace(-wide, wide, 241)
     Bpath = coupler_path(fb, phis, branch, B_uv)
-    pts = np.array([D, M, L, E, B, C, Ic + Id / 2, Ic - Id / 2, Ic + 0.5j * Id, Ic - 0.5j * Id, *Bpath])
-    x0, x1, y0, y1 = pts.real.min(), pts.real.max(), pts.imag.min(), pts.imag.max()
-    pad = 0.12 * max(x1 - x0, y1 - y0)
-    box = (x0 - pad, x1 + pad, y0 - pad, y1 + pad)
+    # view: the linkage, B, its path and the pole; the inflection circle only where it passes through
+    # that view (a long coupler's circle is far larger than the linkage), likewise the cubic and B's circle
+    size = max(fb.ground, fb.input, fb.coupler, fb.output)
+    near = [z for z in (C, Ic + 0.5j * Id, *(complex(*bp["xy_um"]) for bp in k["ball_points"])) if abs(z - L) < 4 * size]
+    box = box_of(np.array([D, M, L, E, B, *near, *Bpath]), pad=0.15)
     inside = lambda z: box[0] <= z.real <= box[1] and box[2] <= z.imag <= box[3]  # noqa: E731
+    cut = lambda z: clip_to(np.c_[np.real(z), np.imag(z)], box)  # noqa: E731
 
-    # cubic of stationary curvature, inflection circle
-    for i, seg in enumerate(_cubic_polylines(k)):
-        ax.plot(seg.real, seg.imag, color="tab:purple", lw=1.2, label="cubic of stationary curvature $\\mathcal{C}$ (Eq. 8)" if i == 0 else None)
-    th = np.linspace(0, 2 * np.pi, 400)
-    circ = Ic + 0.5 * Id * np.exp(1j * th)
-    ax.plot(circ.real, circ.imag, color="tab:green", lw=1.2, label=f"inflection circle $\\mathcal{{F}}$ (⌀ {Id:.0f} µm)")
+    # cubic of stationary curvature, inflection circle (cut to the view)
+    shown = False
+    for seg in _cubic_polylines(k):
+        c = cut(seg)
+        vis = bool(np.isfinite(c).any())
+        ax.plot(c[:, 0], c[:, 1], color="tab:purple", lw=1.2,
+                label="cubic of stationary curvature $\\mathcal{C}$ (Eq. 8)" if vis and not shown else None)
+        shown |= vis
+    th = np.linspace(0, 2 * np.pi, 2000)
+    circ = cut(Ic + 0.5 * Id * np.exp(1j * th))
+    vis = bool(np.isfinite(circ).any())
+    ax.plot(circ[:, 0], circ[:, 1], color="tab:green", lw=1.2,
+            label=f"inflection circle $\\mathcal{{F}}$ (⌀ {Id:.0f} µm)" if vis else None)
 
     # linkage: ground, crank, coupler (with its rigid extension to B), rocker
     ax.plot([D.real, M.real], [D.imag, M.imag], color="0.4", lw=2, ls=(0, (6, 3)))
@@ -81,17 +90,19 @@ def draw(design, path) -> None:
     tri = np.array([L, E, B, L])
     ax.fill(tri.real, tri.imag, color="tab:orange", alpha=0.18, lw=0)
     ax.plot(tri.real, tri.imag, color="tab:orange", lw=2.2, label="coupler + rigid extension to B")
-    for z, name, off in ((D, "D", (-14, -14)), (M, "M", (6, -14)), (L, "L", (-14, 6)), (E, "E", (6, 6))):
+    for z, name, off in ((D, "D", (-14, -14)), (M, "M", (6, -14)), (L, "L", (-14, 6)), (E, "E", (6, 6))):  # as preview
         ax.plot(z.real, z.imag, "o", ms=7, mfc="white", mec="k", mew=1.5, zorder=5)
         ax.annotate(name, (z.real, z.imag), xytext=off, textcoords="offset points", fontsize=11, weight="bold")
     for z in (D, M):
         ax.plot(z.real, z.imag, marker=(3, 0, 0), ms=14, color="0.3", zorder=4)
 
     # pole, Ball and Burmester points
-    ax.plot(C.real, C.imag, "P", ms=10, color="tab:red", label="velocity pole C", zorder=6)
+    if inside(C):
+        ax.plot(C.real, C.imag, "P", ms=10, color="tab:red", label="velocity pole C", zorder=6)
     for bp in k["ball_points"]:
         z = complex(*bp["xy_um"])
-        ax.plot(z.real, z.imag, "D", ms=8, color="tab:green", mec="k", label="Ball point", zorder=6)
+        if inside(z):
+            ax.plot(z.real, z.imag, "D", ms=8, color="tab:green", mec="k", label="Ball point", zorder=6)
     off_view, labelled = [], False
     for bp in k["burmester_points"]:
         z = complex(*bp["xy_um"])
@@ -108,8 +119,8 @@ def draw(design, path) -> None:
     ax.plot(Bpath.real, Bpath.imag, color="tab:blue", lw=2.5, label=f"path of B, crank {k['crank_angle_deg']:g}° ± {math.degrees(wide):.0f}°")
     a0 = np.angle(B - Bc)
     span = 1.5 * np.max(np.abs(np.angle((Bpath - Bc) / (B - Bc)))) + 0.02
-    arc = Bc + R * np.exp(1j * (a0 + np.linspace(-span, span, 200)))
-    ax.plot(arc.real, arc.imag, color="tab:blue", lw=1, ls="--", label=f"circle: centre ({Bc.real:.0f}, {Bc.imag:.0f}) µm, R = {R:.0f} µm")
+    arc = cut(Bc + R * np.exp(1j * (a0 + np.linspace(-span, span, 200))))
+    ax.plot(arc[:, 0], arc[:, 1], color="tab:blue", lw=1, ls="--", label=f"circle: centre ({Bc.real:.0f}, {Bc.imag:.0f}) µm, R = {R:.0f} µm")
     if inside(Bc):
         ax.plot(Bc.real, Bc.imag, "x", color="tab:blue", ms=9)
     else:
@@ -118,12 +129,14 @@ def draw(design, path) -> None:
         ax.annotate("", xy=(tip.real, tip.imag), xytext=(B.real, B.imag),
                     arrowprops=dict(arrowstyle="->", color="tab:blue", lw=1.2))
         ax.annotate("to centre", (tip.real, tip.imag), fontsize=8, color="tab:blue")
+    if not vis:
+        off_view.append(f"inflection circle: centre ({Ic.real:.0f}, {Ic.imag:.0f}) µm, ⌀ {Id:.0f} µm")
     if off_view:
-        ax.text(0.01, 0.01, "Burmester points off view:\n" + "\n".join(off_view), transform=ax.transAxes,
+        ax.text(0.01, 0.01, "off view:\n" + "\n".join(off_view), transform=ax.transAxes,
                 fontsize=8, va="bottom", color="0.25")
-    ax.set_xlim(box[0], box[1])
-    ax.set_ylim(box[2], box[3])
-    ax.set_aspect("equal")
+    for t in ax.texts:
+        t.set_clip_on(True)
+    set_box(ax, box)
     ax.grid(alpha=0.25)
     ax.set_xlabel("x (µm)")
     ax.set_ylabel("y (µm)")
@@ -146,11 +159,11 @@ def draw(design, path) -> None:
     qG = complex(inv.to_fixed(I.curvature_centre(inv, inv.to_canonical(G))))
     uvG = (G - L) * np.conj((E - L) / abs(E - L))
     devG = np.abs(np.abs(coupler_path(fb, phi0 + t, branch, uvG) - qG) - abs(G - qG))
-    ax2.loglog(np.degrees(t), devG, color="0.5", label="generic nearby point vs its osculating circle")
+    ax2.loglog(np.degrees(t), np.maximum(devG, 1e-13), color="0.5", label="generic nearby point vs its osculating circle")
     ref = t / rng
-    ax2.loglog(np.degrees(t), devG[-1] * ref**3, color="k", lw=0.9, ls=":", label="∝ t³")
+    ax2.loglog(np.degrees(t), np.maximum(devG[-1] * ref**3, 1e-13), color="k", lw=0.9, ls=":", label="∝ t³")
     dB = np.abs(np.abs(coupler_path(fb, np.array([phi0 + rng]), branch, B_uv) - Bc) - R)[0]
-    ax2.loglog(np.degrees(t), dB * ref**5, color="tab:cyan", lw=1.2, ls=":", label="∝ t⁵")
+    ax2.loglog(np.degrees(t), np.maximum(dB * ref**5, 1e-13), color="tab:cyan", lw=1.2, ls=":", label="∝ t⁵")
     ax2.axhline(1e-3, color="tab:red", lw=0.6)
     ax2.text(np.degrees(t[0]), 1.3e-3, "1 nm", color="tab:red", fontsize=8)
     ax2.set_ylim(1e-13, None)
@@ -160,5 +173,5 @@ def draw(design, path) -> None:
                   f"over ±{k['crank_range_deg']:g}° of crank (floor ≈ double-precision round-off)", fontsize=10)
     ax2.grid(alpha=0.25, which="both")
     ax2.legend(loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2, fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=140)
+    fig.subplots_adjust(left=0.06, right=0.98, bottom=0.24, top=0.9, wspace=0.22)
+    return save(fig, path, dpi=110)

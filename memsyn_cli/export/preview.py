@@ -1,5 +1,10 @@
 """preview.png: the drawn device with its PRB linkage over it; the other configurations faint (the
-PRB linkage in blue, the rigid links as grey outlines); a close-up of the hinge that turns most."""
+PRB linkage in blue, the rigid links as grey outlines); a close-up of the hinge that turns most; a
+failing design with each failed check marked where it is (its `location`: a joint, link or point).
+
+Drawn once, with collections (one artist per kind of thing, not one per polygon), on a fixed layout
+(no tight_layout): the preview used to be most of a spec's synthesis time.
+"""
 
 from __future__ import annotations
 
@@ -7,126 +12,263 @@ from pathlib import Path
 
 import numpy as np
 
+from memsyn_cli.export.figure import COLOURS, box_of, figure, grow, message, save, set_box
 
-def _prb_lines(ax, prb, conf, **kw):
-    for name, link in prb.links.items():
+
+def _prb_segments(prb, conf) -> tuple[list, list]:
+    """(solid segments, dotted segments of virtual links) of the PRB linkage at a configuration."""
+    solid, dotted = [], []
+    for link in prb.links.values():
         nodes = link.joints + link.points
-        pts = np.array([conf[n] for n in nodes])
+        pts = np.array([conf[n] for n in nodes if n in conf])
         if len(pts) < 2:
             continue
+        nj = len(link.joints)
         if len(pts) > 2:
-            hub = pts[: len(link.joints)].mean(0) if len(link.joints) > 1 else pts[0]
-            segs = [(pts[i], pts[i + 1]) for i in range(len(link.joints) - 1)] + [(hub, p) for p in pts[len(link.joints):]]
+            hub = pts[:nj].mean(0) if nj > 1 else pts[0]
+            segs = [(pts[i], pts[i + 1]) for i in range(nj - 1)] + [(hub, p) for p in pts[nj:]]
         else:
             segs = [(pts[0], pts[1])]
-        style = dict(kw)
-        if link.virtual:
-            style.update(ls=":", lw=0.8)
-        for a, b in segs:
-            ax.plot([a[0], b[0]], [a[1], b[1]], **style)
+        (dotted if link.virtual else solid).extend(segs)
+    return solid, dotted
 
 
-def draw(design, path: Path) -> None:
-    from memsyn_cli.export.figure import figure
-
-    zoom = max(design.hinges, key=lambda h: h.required_range_deg, default=None)
-    if zoom is not None:
-        fig = figure(figsize=(12, 6), dpi=110)
-        (ax, az) = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.6, 1]})
-    else:
-        fig = figure(figsize=(8, 7), dpi=110)
-        ax = fig.subplots()
-        az = None
-    prb = design.prb.scaled(design.scale) if design.prb is not None else None
-    for a in [ax] + ([az] if az is not None else []):
-        _draw_on(a, design, prb)
-    if az is not None:
-        r = zoom.beam.radius_um + zoom.beam.width_um + zoom.gap_um + 2 * zoom.pad_width_um
-        cx, cy = zoom.beam.center_um  # the arc's centre: the whole hinge is in view
-        az.set_xlim(cx - r, cx + r)
-        az.set_ylim(cy - r, cy + r)
-        margin = design.spec.get("hinges", {}).get("range_margin", 1.0)
-        az.set_title(f"hinge {zoom.joint}: R {zoom.beam.radius_um:.1f} µm, w {zoom.beam.width_um:.1f} µm\nneeds "
-                     f"±{zoom.required_range_deg:.1f}° (motion × {margin:g}), allows ±{zoom.allowable_range_deg:.1f}°",
-                     fontsize=9)
-        az.set_aspect("equal")
-        az.set_xlabel("x (µm)")
-    failed = [c for c in design.checks if not c.passed]
-    status = "all checks passed" if not failed else f"{len(failed)} of {len(design.checks)} checks FAILED"
-    scaled = f" (motion scaled ×{design.scale:g})" if design.motion_scaled else ""
-    ax.set_title(f"{design.name}: {design.kinematics.get('method', '')}, scale {design.scale:g}{scaled} — {status}",
-                 fontsize=10)
-    if design.layout is None and design.prb is not None:
-        ax.text(0.02, 0.02, "mask not drawn: " + "; ".join(f"{c.name}: {c.detail}" for c in failed)[:300],
-                transform=ax.transAxes, fontsize=7, color="#b00", wrap=True, va="bottom")
-    ax.set_aspect("equal")
-    ax.autoscale_view()
-    ax.margins(0.05)
-    ax.set_xlabel("x (µm)")
-    ax.set_ylabel("y (µm)")
-    fig.tight_layout()
-    fig.savefig(path)
-
-
-def _draw_on(ax, design, prb) -> None:
-    from matplotlib.patches import PathPatch
+def _paths(polys) -> list:
     from matplotlib.path import Path as MPath
 
-    if design.layout is not None:
-        colours = {"link": "#c9ced6", "beam": "#d62728", "point": "#2ca02c"}
-        ground = {f"link:{n}" for n, l in prb.links.items() if l.ground} if prb else set()
-        for lname, layer in design.layout.layers.items():
-            if lname not in ("device", "marker"):
-                continue
-            for p in layer.polygons:
-                kind = p.tag.split(":")[0]
-                verts, codes = [], []
-                for ring in [p.exterior] + p.holes:
-                    r = np.asarray(ring)
-                    verts += list(r) + [r[0]]
-                    codes += [MPath.MOVETO] + [MPath.LINETO] * (len(r) - 1) + [MPath.CLOSEPOLY]
-                face = "#8a94a6" if p.tag in ground else colours.get(kind, "#c9ced6")
-                ax.add_patch(PathPatch(MPath(verts, codes), fc=face, ec="#333333", lw=0.4,
-                                       hatch="//" if p.tag in ground else None, zorder=1))
-        if prb is not None and prb.configurations:
-            _moved_outlines(ax, design, prb)
-    elif design.hinges:
-        for h in design.hinges:  # the hinges as they would be, though they do not fit
-            b = h.beam
-            t = np.radians(np.linspace(b.start_deg, b.start_deg + b.sweep_deg, 100))
-            ax.plot(b.center_um[0] + b.radius_um * np.cos(t), b.center_um[1] + b.radius_um * np.sin(t),
-                    color="#d62728", lw=1, alpha=0.7)
-    if prb is not None:
-        for k, conf in enumerate(prb.configurations):
-            if k != prb.reference:
-                _prb_lines(ax, prb, conf, color="#1f77b4", lw=0.8, alpha=0.35, zorder=2)
-        ref = prb.configurations[prb.reference] if prb.configurations else {
-            **{j: v.xy_um for j, v in prb.joints.items()}, **prb.points_um}
-        _prb_lines(ax, prb, ref, color="#1f77b4", lw=1.6, zorder=3)
-        for j, v in prb.joints.items():
-            ax.plot(*v.xy_um, "o", ms=5, mfc="white", mec="#1f77b4", zorder=4)
-            ax.annotate(j, v.xy_um, xytext=(4, 4), textcoords="offset points", fontsize=8, color="#1f4e79")
-        for n, xy in prb.points_um.items():
-            ax.plot(*xy, "*", ms=10, color="#2ca02c", zorder=5)
-            ax.annotate(n, xy, xytext=(5, -10), textcoords="offset points", fontsize=9, color="#2ca02c")
-    ax.grid(True, lw=0.3, alpha=0.5)
+    out = []
+    for rings in polys:
+        verts, codes = [], []
+        for ring in rings:
+            r = np.asarray(ring, float)
+            verts += list(r) + [r[0]]
+            codes += [MPath.MOVETO] + [MPath.LINETO] * (len(r) - 1) + [MPath.CLOSEPOLY]
+        out.append(MPath(np.asarray(verts), codes))
+    return out
 
 
-def _moved_outlines(ax, design, prb) -> None:
-    """The rigid links at the first and last configurations, as faint outlines: the device moving."""
+def _device_groups(design, prb) -> dict[str, list]:
+    """Polygon rings of the drawn device by kind: links, ground anchor, beams, point markers."""
+    groups: dict[str, list] = {"link": [], "ground": [], "beam": [], "point": []}
+    if design.layout is None:
+        return groups
+    ground = {f"link:{n}" for n, l in prb.links.items() if l.ground} if prb else set()
+    for lname in ("device", "marker"):
+        layer = design.layout.layers.get(lname)
+        for p in (layer.polygons if layer else []):
+            kind = "ground" if p.tag in ground else p.tag.split(":")[0]
+            groups.setdefault(kind, []).append([p.exterior] + list(p.holes))
+    return groups
+
+
+def _clip_rings(groups, box) -> dict[str, list]:
+    """The polygons cut to a box (the close-up holds only what is inside it)."""
+    import shapely
+    from shapely.geometry import Polygon
+
+    out = {}
+    for kind, polys in groups.items():
+        keep = []
+        for rings in polys:
+            g = shapely.clip_by_rect(Polygon(rings[0], rings[1:]), box[0], box[2], box[1], box[3])
+            for part in getattr(g, "geoms", [g]):
+                if part.geom_type == "Polygon" and not part.is_empty:
+                    keep.append([list(part.exterior.coords)[:-1]] + [list(r.coords)[:-1] for r in part.interiors])
+        out[kind] = keep
+    return out
+
+
+def _clip_lines(lines, box) -> list:
+    """Polylines cut to a box (the close-up holds only what is inside it)."""
+    import shapely
+    from shapely.geometry import LineString
+
+    out = []
+    for ln in lines:
+        g = shapely.clip_by_rect(LineString(np.asarray(ln, float)), box[0], box[2], box[1], box[3])
+        for part in getattr(g, "geoms", [g]):
+            if part.geom_type == "LineString" and not part.is_empty:
+                out.append(np.asarray(part.coords))
+    return out
+
+
+STYLE = {"link": dict(fc=COLOURS["link"], label="rigid links (device layer)"),
+         "ground": dict(fc=COLOURS["ground"], hatch="//", label="anchored frame (ground link)"),
+         "beam": dict(fc=COLOURS["beam"], label="flexural hinge beams"),
+         "point": dict(fc=COLOURS["point"], label="point markers")}
+
+
+def _draw_device(ax, groups) -> None:
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import PathPatch
+
+    for kind, polys in groups.items():
+        if not polys:
+            continue
+        st = dict(STYLE.get(kind, STYLE["link"]))
+        coll = PatchCollection([PathPatch(p) for p in _paths(polys)], facecolors=st.pop("fc"), edgecolors="#333333",
+                               linewidths=0.4, hatch=st.pop("hatch", None), zorder=1, **st)
+        ax.add_collection(coll, autolim=False)
+
+
+def _moved_outlines(design, prb) -> list:
+    """The rigid links at the first and last configurations, as outlines: the device moving."""
     from memsyn_cli.layout.build import rigid_motion
 
     ends = {0, len(prb.configurations) - 1} - {prb.reference}
+    out = []
     for p in design.layout.layers["device"].polygons:
         if not p.tag.startswith("link:"):
             continue
-        link = p.tag[5:]
         xy = np.asarray(p.exterior + p.exterior[:1])
         for k in ends:
-            rot, origin, shift = rigid_motion(prb, link, prb.configurations[k])
+            rot, origin, shift = rigid_motion(prb, p.tag[5:], prb.configurations[k])
             if rot == 0.0 and shift == (0.0, 0.0):
                 continue
             c, s = np.cos(rot), np.sin(rot)
             d = xy - origin
-            moved = np.c_[c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]] + origin + shift
-            ax.plot(moved[:, 0], moved[:, 1], color="#555555", lw=0.4, alpha=0.45, zorder=0.5)
+            out.append(np.c_[c * d[:, 0] - s * d[:, 1], s * d[:, 0] + c * d[:, 1]] + origin + shift)
+    return out
+
+
+def failure_marks(design, prb) -> list[tuple[str, tuple[float, float]]]:
+    """(check name, where) for each failed check whose location names a joint, a point or a link."""
+    if prb is None:
+        return []
+    ref = prb.configurations[prb.reference] if prb.configurations else {
+        **{j: v.xy_um for j, v in prb.joints.items()}, **prb.points_um}
+    out = []
+    for c in design.checks:
+        if c.passed or not c.location:
+            continue
+        for loc in str(c.location).replace("–", ",").replace("-", ",").split(","):
+            loc = loc.strip().removeprefix("link:").removeprefix("beam:").removeprefix("beam ")
+            if loc in ref:
+                out.append((c.name, tuple(ref[loc])))
+            elif loc in prb.links:
+                nodes = [n for n in prb.nodes(loc) if n in ref]
+                if nodes:
+                    out.append((c.name, tuple(np.mean([ref[n] for n in nodes], axis=0))))
+    return out
+
+
+def _hinge_arcs(design) -> list:
+    arcs = []
+    for h in design.hinges:
+        b = h.beam
+        t = np.radians(np.linspace(b.start_deg, b.start_deg + b.sweep_deg, 60))
+        arcs.append(np.c_[b.center_um[0] + b.radius_um * np.cos(t), b.center_um[1] + b.radius_um * np.sin(t)])
+    return arcs
+
+
+def _panel(ax, design, prb, groups, box, outlines, arcs, marks, closeup: bool) -> None:
+    from matplotlib.collections import LineCollection
+
+    clip = (lambda s: _clip_lines(s, box)) if closeup else (lambda s: s)  # noqa: E731
+    _draw_device(ax, _clip_rings(groups, box) if closeup else groups)
+    if outlines:
+        segs = clip(outlines)
+        if segs:
+            ax.add_collection(LineCollection(segs, colors="#555555", linewidths=0.4, alpha=0.45, zorder=0.5,
+                                             label="links at the motion's ends"), autolim=False)
+    if arcs and design.layout is None:
+        segs = clip(arcs)
+        if segs:
+            ax.add_collection(LineCollection(segs, colors=COLOURS["beam"], linewidths=1.0, alpha=0.7,
+                                             label="hinge beams (not drawn: they do not fit)"), autolim=False)
+    if prb is not None:
+        faint = []
+        for k, conf in enumerate(prb.configurations):
+            if k != prb.reference:
+                faint += _prb_segments(prb, conf)[0]
+        faint = clip(faint)
+        if faint:
+            ax.add_collection(LineCollection(faint, colors=COLOURS["prb"], linewidths=0.8, alpha=0.35, zorder=2,
+                                             label="PRB linkage, other configurations"), autolim=False)
+        ref = prb.configurations[prb.reference] if prb.configurations else {
+            **{j: v.xy_um for j, v in prb.joints.items()}, **prb.points_um}
+        solid, dotted = (clip(s) for s in _prb_segments(prb, ref))
+        if solid:
+            ax.add_collection(LineCollection(solid, colors=COLOURS["prb"], linewidths=1.6, zorder=3,
+                                             label="PRB linkage (drawn configuration)"), autolim=False)
+        if dotted:
+            ax.add_collection(LineCollection(dotted, colors=COLOURS["prb"], linewidths=0.8, linestyles=":", zorder=3,
+                                             label="virtual links of the synthesis model"), autolim=False)
+        inside = lambda xy: box[0] <= xy[0] <= box[1] and box[2] <= xy[1] <= box[3]  # noqa: E731
+        js = {j: v.xy_um for j, v in prb.joints.items() if inside(v.xy_um)}
+        if js:
+            xy = np.array(list(js.values()))
+            ax.scatter(xy[:, 0], xy[:, 1], s=22, facecolors="white", edgecolors=COLOURS["prb"], zorder=4,
+                       label="PRB joints (" + ", ".join(js) + ")")
+            for j, v in js.items():
+                ax.annotate(j, v, xytext=(4, 4), textcoords="offset points", fontsize=8, color="#1f4e79",
+                            annotation_clip=True)
+        ps = {n: xy for n, xy in prb.points_um.items() if inside(xy)}
+        if ps:
+            xy = np.array(list(ps.values()))
+            ax.scatter(xy[:, 0], xy[:, 1], s=70, marker="*", color=COLOURS["point"], zorder=5,
+                       label="coupler / platform points (" + ", ".join(ps) + ")")
+            for n, v in ps.items():
+                ax.annotate(n, v, xytext=(5, -10), textcoords="offset points", fontsize=9, color=COLOURS["point"],
+                            annotation_clip=True)
+        grouped: dict = {}
+        for n, xy in marks:  # one mark per place, naming every check that fails there
+            if inside(xy):
+                names = grouped.setdefault((round(xy[0], 6), round(xy[1], 6)), [])
+                if n not in names:
+                    names.append(n)
+        fm = [(", ".join(v), k) for k, v in grouped.items()]
+        if fm:
+            xy = np.array([m[1] for m in fm])
+            ax.scatter(xy[:, 0], xy[:, 1], s=160, marker="X", color=COLOURS["fail"], zorder=6, alpha=0.85,
+                       label="failed check, at its location")
+            for n, v in fm:
+                ax.annotate(n, v, xytext=(7, 7), textcoords="offset points", fontsize=8, color=COLOURS["fail"],
+                            weight="bold", annotation_clip=True)
+    set_box(ax, box)
+    ax.set_xlabel("x (µm)")
+    ax.set_ylabel("y (µm)")
+    ax.grid(True, lw=0.3, alpha=0.5)
+    ax.legend(fontsize=6.5, loc="upper right", framealpha=0.85)
+
+
+def draw(design, path: Path | None = None):
+    zoom = max(design.hinges, key=lambda h: h.required_range_deg, default=None)
+    failed = [c for c in design.checks if not c.passed]
+    if zoom is not None:
+        fig = figure(figsize=(12, 6.6), dpi=110)
+        ax, az = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.6, 1]})
+    else:
+        fig = figure(figsize=(8, 7.6), dpi=110)
+        ax, az = fig.subplots(), None
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.2 if failed else 0.1, top=0.9, wspace=0.18)
+    prb = design.prb.scaled(design.scale) if design.prb is not None else None
+    groups = _device_groups(design, prb)
+    outlines = _moved_outlines(design, prb) if (design.layout is not None and prb and prb.configurations) else []
+    arcs = _hinge_arcs(design)
+    marks = failure_marks(design, prb)
+    pts = [np.asarray(rings[0], float) for g in groups.values() for rings in g]
+    if prb is not None:
+        pts += [np.array(list(c.values()), float) for c in prb.configurations] or \
+            [np.array([v.xy_um for v in prb.joints.values()], float)]
+    box = box_of(*pts, *outlines, *(arcs if design.layout is None else []), pad=0.06)
+    _panel(ax, design, prb, groups, box, outlines, arcs, marks, closeup=False)
+    status = "all checks passed" if not failed else f"{len(failed)} of {len(design.checks)} checks FAILED"
+    scaled = f" (motion scaled ×{design.scale:g})" if getattr(design, "motion_scaled", False) else ""
+    ax.set_title(f"{design.name}: {design.kinematics.get('method', '')}, scale {design.scale:g}{scaled} — {status}",
+                 fontsize=10, color="k" if not failed else COLOURS["fail"])
+    if az is not None:
+        r = zoom.beam.radius_um + zoom.beam.width_um + zoom.gap_um + 2 * zoom.pad_width_um
+        cx, cy = zoom.beam.center_um  # the arc's centre: the whole hinge is in view
+        zbox = grow((cx - r, cx + r, cy - r, cy + r), 1.0)
+        _panel(az, design, prb, groups, zbox, outlines, arcs, marks, closeup=True)
+        margin = design.spec.get("hinges", {}).get("range_margin", 1.0)
+        az.set_title(f"hinge {zoom.joint}: R {zoom.beam.radius_um:.1f} µm, w {zoom.beam.width_um:.1f} µm\nneeds "
+                     f"±{zoom.required_range_deg:.1f}° (motion × {margin:g}), allows ±{zoom.allowable_range_deg:.1f}°",
+                     fontsize=9)
+    if failed:
+        head = "mask not drawn. " if design.layout is None and design.prb is not None else ""
+        names = sorted({c.name for c in failed})
+        message(fig, head + f"FAILED ({', '.join(names)}): " + "; ".join(
+            f"{c.name}" + (f" [{c.location}]" if c.location else "") + f": {c.detail}" for c in failed), lines=6)
+    return save(fig, path)

@@ -310,6 +310,27 @@ def structural_error(fb: Fourbar, fmap: FunctionMap, branch: str, samples: int =
     return float(np.max(np.abs(dev))), phi, np.c_[np.degrees(fmap.psi_of_phi(phi)) + dev, dev]
 
 
+def _output_angles(fb: Fourbar, phi: np.ndarray, branch: str) -> np.ndarray:
+    """The output angle ψ(φ) (rad) on the branch, NaN where the loop does not close."""
+    from memsyn_cli.kinematics.analysis import positions
+
+    _, E, h = positions(fb.input, fb.coupler, fb.output, fb.ground, phi, 1.0 if branch == "open" else -1.0)
+    return np.where(h > 0, np.arctan2(E[:, 1], E[:, 0] - fb.ground), np.nan)
+
+
+def generated_curve(phi, psi, output, samples: int = 181, margin: float = 0.15) -> list:
+    """[φ, ψ generated] (deg) over the precision pairs' input span (and a margin either side), the generated
+    angle taken on the turn of the pairs (for function.png when no function gives the range)."""
+    lo, hi = float(np.min(phi)), float(np.max(phi))
+    span = hi - lo
+    grid = np.linspace(lo - margin * span, hi + margin * span, samples)
+    gen = np.asarray(output(grid), float)
+    order = np.argsort(phi)
+    near = np.interp(grid, np.asarray(phi)[order], np.unwrap(np.asarray(psi)[order]))
+    gen = near + np.remainder(gen - near + np.pi, 2 * np.pi) - np.pi
+    return [[math.degrees(f), math.degrees(g)] for f, g in zip(grid, gen) if np.isfinite(g)]
+
+
 def _fourbar(mechanism, synthesis, phi, psi, fmap=None) -> KinematicsResult:
     from memsyn_cli.kinematics import analysis as an
 
@@ -352,6 +373,9 @@ def _fourbar(mechanism, synthesis, phi, psi, fmap=None) -> KinematicsResult:
     report["dyads"] = [{"center_um": [0.0, 0.0], "circle_um": list(confs[0]["L"]), "length_um": a},
                        {"center_um": [d, 0.0], "circle_um": list(confs[0]["E"]), "length_um": c}]
     report["fourbars"] = [an.entry(1, (0, 1), res, acks, drive)]
+    if fmap is None:
+        report["generated_curve_deg"] = generated_curve(phi, psi, lambda f: _output_angles(fb, f + off[0], branch)
+                                                        - off[1])
     if fmap is not None:
         se, grid, dev = structural_error(fb, fmap, branch, offsets=off)
         report["structural_error_deg_max"] = se
@@ -419,6 +443,13 @@ def _platform(mechanism, synthesis, phi, psi) -> KinematicsResult:
     joint_links = {j.name: j.links for j in platform_3dof().joints}
     prb = prbmod.build(links, joint_links, confs, len(confs) // 2, ["M"])
     report = _report(K, resid, branch, err, len(phi))
+    report["precision_points_deg"] = [[math.degrees(f), math.degrees(s)] for f, s in zip(phi, psi)]
+
+    def seed_psi(f):
+        q = [fb.position_from_output(float(v), branch) for v in f]
+        return np.array([np.nan if x is None else x.phi for x in q])
+
+    report["generated_curve_deg"] = generated_curve(phi, psi, seed_psi)
     report.update(R=report.pop("K"), d_um=d, chi_deg=math.degrees(math.atan2(h, p)),
                   branch_frame="embedded four-bar M-P-K-A0 in textbook form (c about M at the origin, a about A0 at (d, 0))")
     checks = _checks(err, resid, len(phi))
