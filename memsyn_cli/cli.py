@@ -35,7 +35,9 @@ def _root(version: bool = typer.Option(False, "--version", callback=_version, is
 @app.command()
 def synth(specs: List[Path] = typer.Argument(..., help="One or more spec files (YAML)."),
           out: Path = typer.Option(Path("out"), "-o", "--out", help="Output folder; each design goes to OUT/<name>/."),
-          formats: str = typer.Option("json,dxf,gds,png", "--formats", help="Comma-separated outputs to write."),
+          formats: str = typer.Option("json,dxf,gds,png", "--formats",
+                                      help="Comma-separated outputs to write: json, dxf, gds, png (the pictures, "
+                                           "motion.gif and report.html), html (report.html), gif (motion.gif)."),
           quiet: bool = typer.Option(False, "-q", "--quiet", help="Print only errors and failed checks.")):
     """Synthesise each spec and write design.json, mask.dxf, mask.gds and preview.png."""
     from memsyn_cli.commands.synth import synth_many
@@ -48,12 +50,13 @@ def export(design: Path = typer.Argument(..., help="A design.json written by `me
            dxf: bool = typer.Option(False, "--dxf", help="Write mask.dxf (R2010, µm)."),
            gds: bool = typer.Option(False, "--gds", help="Write mask.gds (1 µm unit, 1 nm grid)."),
            png: bool = typer.Option(False, "--png", help="Write preview.png."),
+           report: bool = typer.Option(False, "--report", help="Write report.html (self-contained) and motion.gif."),
            dxf_version: str = typer.Option("R2010", "--dxf-version", help="R2010 (default) or R12."),
            out: Optional[Path] = typer.Option(None, "-o", "--out", help="Output folder (default: beside DESIGN.json).")):
     """Re-export masks and previews from a saved design, without re-synthesis."""
     from memsyn_cli.commands.export import export_design
 
-    raise typer.Exit(export_design(design, dxf, gds, png, dxf_version, out))
+    raise typer.Exit(export_design(design, dxf, gds, png, dxf_version, out, report))
 
 
 @app.command()

@@ -9,7 +9,8 @@ import typer
 from memsyn_cli.commands import error
 
 
-def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str, out: Path | None) -> int:
+def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str, out: Path | None,
+                  report: bool = False) -> int:
     from memsyn_cli.design import load
     from memsyn_cli.errors import InputError
     from memsyn_cli.export.dxf import VERSIONS
@@ -21,7 +22,8 @@ def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str,
         design = load(path)
     except InputError as err:
         return error(err)
-    formats = [f for f, on in (("dxf", dxf), ("gds", gds), ("png", png)) if on] or ["dxf", "gds", "png"]
+    formats = [f for f, on in (("dxf", dxf), ("gds", gds), ("png", png), ("gif", report), ("html", report)) if on] \
+        or ["dxf", "gds", "png"]
     if design.layout is None and set(formats) & {"dxf", "gds"}:
         return error(f"{path}: the design has no layout (its hinges did not fit); nothing to export as a mask", 1)
     folder = out or path.parent

@@ -13,7 +13,7 @@ import tempfile
 from pathlib import Path
 from typing import Callable
 
-FORMATS = ("json", "dxf", "gds", "png")
+FORMATS = ("json", "dxf", "gds", "png", "html", "gif")  # png: the pictures, and with them motion.gif and report.html
 Writers = dict[str, Callable[[Path], None]]
 
 
@@ -92,6 +92,14 @@ def design_writers(design, formats, dxf_version: str = "R2010") -> Writers:
         for fname, target in _figures(design).items():
             mod, fn = target.split(":")
             w[fname] = lambda p, f=getattr(importlib.import_module(mod), fn): f(design, p)
+    if design.prb is not None and ("gif" in formats or "png" in formats):
+        from memsyn_cli.export import motion
+
+        w["motion.gif"] = lambda p: motion.write(design, p)
+    if "html" in formats or "png" in formats:  # last: it embeds the pictures written before it
+        from memsyn_cli.export import report
+
+        w["report.html"] = lambda p: report.write(design, p)
     return w
 
 

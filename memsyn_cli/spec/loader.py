@@ -135,7 +135,9 @@ def validate(model: type[M], data: Any, lines: LineMap, file: str) -> M:
             msg = (f"unknown {key} {tag!r}; expected one of {err['ctx'].get('expected_tags')}" if tag is not None
                    else "required key is missing")
         elif err["type"] == "extra_forbidden":
-            msg = "unknown key (not part of the spec; see `memsyn schema`)"
+            from memsyn_cli.commands.schema import did_you_mean
+
+            msg = "unknown key (not part of the spec; see `memsyn schema`)" + did_you_mean(model, real[-1] if real else "")
         elif err["type"] == "missing":
             msg = "required key is missing"
         else:

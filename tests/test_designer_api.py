@@ -1,0 +1,28 @@
+"""docs/api.md's example runs as written (issue 13), and the API's functions keep their promises."""
+
+import re
+
+import pytest
+
+from tests.conftest import ROOT
+
+
+def test_docs_api_example_runs(capsys):
+    text = (ROOT / "docs" / "api.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```python\n(.*?)```", text, re.S)
+    assert blocks
+    for code in blocks:
+        exec(compile(code, "docs/api.md", "exec"), {"__name__": "docs_api"})
+    out = capsys.readouterr().out
+    assert out.startswith("True ") and "did you mean 'ground_um'" in out and "['design.json', 'mask.gds']" in out
+
+
+def test_synthesize_from_path_and_bad_formats(tmp_path):
+    from memsyn_cli import api
+    from memsyn_cli.errors import InputError
+
+    d = api.synthesize(ROOT / "specs" / "fourbar_function.yaml")
+    assert d.passed
+    with pytest.raises(InputError):
+        api.write(d, tmp_path, formats=["pdf"])
+    assert not any(tmp_path.iterdir())
