@@ -14,7 +14,90 @@ def model_for(kind: str):
 
 
 def schema_for(kind: str) -> dict:
-    return model_for(kind).model_json_schema(schema_generator=_generator())
+    model = model_for(kind)
+    return describe(model.model_json_schema(schema_generator=_generator()), model)
+
+
+UNITS = {"_um": "µm", "_deg": "deg", "_GPa": "GPa", "_MPa": "MPa", "_uN": "µN", "_uNum": "µN·µm", "_s": "s"}
+
+
+def _unit(name: str) -> str | None:
+    for suffix in sorted(UNITS, key=len, reverse=True):
+        if name.endswith(suffix):
+            return UNITS[suffix]
+    return None
+
+
+def _comments(cls) -> dict[str, str]:
+    """field -> the comment on its line in the model's source (the spec modules document fields there)."""
+    import inspect
+    import re
+
+    try:
+        src = inspect.getsource(cls)
+    except (OSError, TypeError):
+        return {}
+    out = {}
+    for line in src.splitlines():
+        m = re.match(r"^\s{4}(\w+)\s*:[^#]*#\s*(.+)$", line)
+        if m:
+            out[m.group(1)] = m.group(2).strip()
+    return out
+
+
+def _models(model) -> dict[str, type]:
+    from typing import get_args
+
+    from pydantic import BaseModel
+
+    found: dict[str, type] = {}
+
+    def types(t):
+        yield t
+        for a in get_args(t):
+            yield from types(a)
+
+    def walk(m):
+        if m.__name__ in found:
+            return
+        found[m.__name__] = m
+        for f in m.model_fields.values():
+            for t in types(f.annotation):
+                if isinstance(t, type) and issubclass(t, BaseModel):
+                    walk(t)
+
+    walk(model)
+    return found
+
+
+def _numeric(prop: dict) -> str | None:
+    kinds = {prop.get("type")} | {b.get("type") for b in prop.get("anyOf", []) if isinstance(b, dict)}
+    if "items" in prop or "prefixItems" in prop:
+        items = prop.get("prefixItems") or [prop.get("items", {})]
+        kinds |= {i.get("type") for i in items if isinstance(i, dict)}
+    return "number" if "number" in kinds else ("integer" if "integer" in kinds else None)
+
+
+def describe(schema: dict, model) -> dict:
+    """Every property gets a description and, for a number, its unit: the Field description where the model
+    gives one, else the comment on the field's line in the source, else its name; the unit from the name's
+    suffix (a field's suffix carries its unit: _um µm, _deg deg, _GPa GPa), "dimensionless" or "count"."""
+    classes = _models(model)
+    defs = schema.get("$defs", {})
+    for name, node in [*defs.items(), (model.__name__, schema)]:
+        cls = classes.get(name)
+        notes = _comments(cls) if cls is not None else {}
+        for field, prop in node.get("properties", {}).items():
+            unit = _unit(field)
+            bare = field[: -len(next(k for k in UNITS if field.endswith(k)))] if unit else field
+            text = prop.get("description") or notes.get(field) or bare.replace("_", " ")
+            kind = _numeric(prop)
+            if unit and unit not in text:
+                text += f" [{unit}]"
+            elif kind and not unit and "[" not in text:
+                text += " [count]" if kind == "integer" else " [dimensionless]"
+            prop["description"] = text
+    return schema
 
 
 def _generator():

@@ -70,14 +70,16 @@ def lengths(K: np.ndarray, d: float, flip: bool = True) -> tuple[float, float, f
     return abs(a), math.sqrt(b2), abs(c), (a < 0, c < 0)
 
 
-def common_branch(fb: Fourbar, phi: np.ndarray, psi: np.ndarray) -> str:
-    """The one assembly branch through every precision configuration, or InputError."""
+def common_branch(fb: Fourbar, phi: np.ndarray, psi: np.ndarray, offsets=(0.0, 0.0)) -> str:
+    """The one assembly branch through every precision configuration (link angles), or InputError naming
+    the pairs as given (link angles minus the flip offsets)."""
     branches = []
     for f, s in zip(phi, psi):
         j = configuration(fb, f, s)
         branches.append(branch_of(j["L"], j["E"], j["M"]))
     if len(set(branches)) != 1:
-        detail = ", ".join(f"({math.degrees(f):g}°, {math.degrees(s):g}°): {b}" for f, s, b in zip(phi, psi, branches))
+        detail = ", ".join(f"({math.degrees(f - offsets[0]):g}°, {math.degrees(s - offsets[1]):g}°): {b}"
+                           for f, s, b in zip(phi, psi, branches))
         raise InputError("defective linkage (branch/circuit defect): no single assembly branch passes through "
                          "all precision pairs (" + detail +
                          "); the linkage would have to be disassembled between them. Change the pairs, or give "
@@ -274,8 +276,8 @@ def _interval(start, rng) -> list | float:
     return list(start) if isinstance(start, tuple) else float(start)
 
 
-def _branch(fb, phi, psi, synthesis) -> str:
-    branch = common_branch(fb, phi, psi)
+def _branch(fb, phi, psi, synthesis, offsets=(0.0, 0.0)) -> str:
+    branch = common_branch(fb, phi, psi, offsets)
     if synthesis.branch not in ("auto", branch):
         raise InputError(f"the precision pairs lie on the {branch!r} branch, not the requested "
                          f"{synthesis.branch!r}", "synthesis.branch")
@@ -343,7 +345,7 @@ def _fourbar(mechanism, synthesis, phi, psi, fmap=None) -> KinematicsResult:
     phl, psl = phi + off[0], psi + off[1]  # the links' angles
     fb = Fourbar(d, a, b, c)
     n = len(phi)
-    branch = _branch(fb, phl, psl, synthesis)  # a branch switch is a defect: refused, with the reason
+    branch = _branch(fb, phl, psl, synthesis, off)  # a branch switch is a defect: refused, with the reason
     if n == 3:
         joints = [configuration(fb, f, s) for f, s in zip(phl, psl)]  # exact: the prescribed configurations
     else:
