@@ -61,17 +61,22 @@ def synthesize(spec: DesignSpec | Mapping[str, Any] | str | Path) -> Design:
     return run(spec)
 
 
-def validate(design: Design, **options: Any) -> Design:
-    """Validate the drawn device by whole-device mechanics (memsyn_cli.validation) and return the design with
-    its validation block and checks. Raises RuntimeError when this memsyn has no validation module."""
-    try:
-        from memsyn_cli import validation as _validation
-    except ImportError:
-        raise RuntimeError("this memsyn has no device validation (memsyn_cli.validation)") from None
-    fn = getattr(_validation, "validate", None) or getattr(_validation, "run", None)
-    if fn is None:
-        raise RuntimeError("memsyn_cli.validation offers no validate(design) function")
-    return fn(design, **options)
+def validate(design: Design) -> Design:
+    """Validate the drawn device by whole-device kinetostatics (memsyn_cli.validation, as `memsyn validate`):
+    returns a copy of the design with its `validation` block and the validation checks (earlier ones replaced).
+
+    Raises InputError when the design has no drawn device (no PRB linkage, hinges or layout).
+    """
+    from memsyn_cli.mechanics.materials import resolve
+    from memsyn_cli.validation import validate as _validate
+
+    if design.prb is None or design.layout is None or not design.hinges:
+        raise InputError("the design has no drawn device (no PRB linkage, hinges or layout) to validate", "layout")
+    spec = DesignSpec.model_validate(design.spec)
+    v = _validate(design.prb, design.hinges, resolve(spec.material), spec.process, design.kinematics, spec,
+                  design.scale)
+    checks = [c for c in design.checks if not c.name.startswith("validation-")] + v.checks
+    return design.model_copy(update={"validation": v, "checks": checks})
 
 
 def write(design: Design, out: str | Path, formats: Iterable[str] = DEFAULT_FORMATS) -> Path:

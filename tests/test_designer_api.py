@@ -14,7 +14,7 @@ def test_docs_api_example_runs(capsys):
     for code in blocks:
         exec(compile(code, "docs/api.md", "exec"), {"__name__": "docs_api"})
     out = capsys.readouterr().out
-    assert out.startswith("True ") and "did you mean 'ground_um'" in out and "['design.json', 'mask.gds']" in out
+    assert "1 " in out and "chosen: every check passes" in out and "did you mean 'ground_um'" in out and "['design.json', 'mask.gds']" in out
 
 
 def test_synthesize_from_path_and_bad_formats(tmp_path):
@@ -26,3 +26,13 @@ def test_synthesize_from_path_and_bad_formats(tmp_path):
     with pytest.raises(InputError):
         api.write(d, tmp_path, formats=["pdf"])
     assert not any(tmp_path.iterdir())
+
+
+def test_validate_adds_the_block_and_the_report_shows_it():
+    from memsyn_cli import api
+    from memsyn_cli.export import report
+
+    d = api.validate(api.synthesize(ROOT / "specs" / "fourbar_function.yaml"))
+    assert d.validation is not None and any(c.name.startswith("validation") for c in d.checks)
+    page = report.render(d, None)
+    assert 'alt="validation.png"' in page and "No validation" not in page

@@ -47,7 +47,9 @@ def figures(design) -> dict:
         targets["preview.png"] = "memsyn_cli.export.preview:draw"
     for fname, target in targets.items():
         mod, fn = target.split(":")
-        if mod.startswith("memsyn_cli.export."):  # the pictures of this module family keep the convention
+        from memsyn_cli.export.report import FAMILY
+
+        if mod in FAMILY:  # the pictures of this module family keep the convention
             out[fname] = getattr(importlib.import_module(mod), fn)(design, None)
     return out
 

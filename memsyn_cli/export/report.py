@@ -18,6 +18,8 @@ import io
 import json
 from pathlib import Path
 
+# picture modules whose draw(design, None) returns the Figure (memsyn_cli.export.figure's convention)
+FAMILY = ("memsyn_cli.export.preview", "memsyn_cli.export.finite_plot", "memsyn_cli.export.burmester_plot")
 CSS = """body{font-family:system-ui,sans-serif;margin:1.5em auto;max-width:1200px;color:#222}
 h1{font-size:1.5em}h2{font-size:1.15em;border-bottom:1px solid #ccc;margin-top:1.6em}
 table{border-collapse:collapse;font-size:.85em;margin:.4em 0}td,th{border:1px solid #ddd;padding:3px 7px;
@@ -56,6 +58,8 @@ def pictures(design, folder: Path | None) -> dict[str, bytes]:
     targets = {}
     if design.prb is not None:
         targets["preview.png"] = "memsyn_cli.export.preview:draw"
+    if getattr(design, "validation", None) is not None:
+        targets["validation.png"] = "memsyn_cli.export.validation_plot:draw"
     targets.update(_figures(design))
     out = {}
     for name, target in targets.items():
@@ -66,7 +70,7 @@ def pictures(design, folder: Path | None) -> dict[str, bytes]:
         mod, fn = target.split(":")
         draw = getattr(importlib.import_module(mod), fn)
         buf = io.BytesIO()
-        fig = draw(design, None) if mod.startswith("memsyn_cli.export.") else None
+        fig = draw(design, None) if mod in FAMILY else None
         if fig is None:  # a picture function outside this family writes its file only
             import tempfile
 
@@ -136,36 +140,17 @@ def _hinges(design) -> str:
 
 
 def _validation(design) -> str:
-    """The validation block, when the design has one (memsyn_cli.validation), and its figures."""
+    """The validation block, when the design has one (memsyn_cli.validation); its figure is with the pictures."""
     val = getattr(design, "validation", None)
     if not val:
-        return "<p>No validation in this design (run <code>memsyn validate</code>).</p>"
+        return "<p>No validation in this design (run <code>memsyn validate DESIGN.json</code>).</p>"
     data = val if isinstance(val, dict) else val.model_dump(mode="json")
-    out = _table(["key", "value"], [[k, v] for k, v in data.items() if not isinstance(v, (dict, list))])
-    try:
-        plot = importlib.import_module("memsyn_cli.export.validation_plot")
-    except ImportError:
-        return out
-    for name in ("figure", "draw"):
-        fn = getattr(plot, name, None)
-        if fn is None:
-            continue
-        try:
-            import tempfile
-
-            with tempfile.TemporaryDirectory() as tmp:
-                fig = fn(design, Path(tmp) / "validation.png")
-                f = Path(tmp) / "validation.png"
-                if f.exists():
-                    out += _img(f.read_bytes(), "image/png", "validation")
-                elif fig is not None and hasattr(fig, "savefig"):
-                    buf = io.BytesIO()
-                    fig.savefig(buf, format="png")
-                    out += _img(buf.getvalue(), "image/png", "validation")
-        except Exception as exc:  # noqa: BLE001 - the report still shows the rest
-            out += f"<p class='fail'>validation figure not drawn: {_e(exc)}</p>"
-        break
-    return out
+    rows = [[k, v] for k, v in data.items() if not isinstance(v, (dict, list))]
+    rows += [[k, v] for k, v in data.items() if isinstance(v, list) and len(v) <= 4
+             and all(isinstance(x, (int, float)) for x in v)]
+    checks = [c for c in design.checks if c.name.startswith("validation")]
+    return _table(["key", "value"], rows) + (f"<p>{len(checks)} validation checks, in the table of checks above.</p>"
+                                             if checks else "")
 
 
 def render(design, folder: Path | None = None, gif: bytes | None = None) -> str:
