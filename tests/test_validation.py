@@ -196,3 +196,24 @@ def test_a_device_that_stops_following_fails_the_run(fourbar, monkeypatch):
     c = {k.name: k for k in v.checks}
     assert not c["validation-converged"].passed and not v.converged
     assert v.input_range_deg[1] < math.degrees(0.2) + 1e-9
+
+
+def _target_on_prb(v):
+    """Where the spec has a target, target = device − error; the PRB linkage passes the precision pairs
+    exactly, so there target and PRB must agree: the target's frame and sign are right."""
+    dev = np.asarray(v.curves["output_rotation_deg"]["device"])
+    prb = np.asarray(v.curves["output_rotation_deg"]["prb"])
+    err = np.array([np.nan if e is None else e for e in v.curves["target_error_deg"]], float)
+    return dev, prb, err
+
+
+def test_precision_pair_targets_sit_on_the_prb(fourbar, platform_design):
+    from memsyn_cli.spec.design import DesignSpec
+
+    spec, design = fourbar
+    for s, d in ((spec, design), (DesignSpec.model_validate(platform_design.spec), platform_design)):
+        s = s.model_copy(update={"validation": s.validation.model_copy(update={"enabled": True, "steps": 8})})
+        dev, prb, err = _target_on_prb(validate(s, d))
+        at = np.isfinite(err)
+        assert at.sum() == 3
+        assert np.max(np.abs(dev[at] - err[at] - prb[at])) <= 1e-9 + 1e-9 * np.max(np.abs(prb))

@@ -269,11 +269,12 @@ def targets(spec, kinematics: dict, m: Model, r: Roles, scale: float, samples: l
             err[i] = _wrap_deg(psi[i] - pairs[k, 1])
         return err, None
     if syn.method == "freudenstein" and r.kind == "platform":
-        # the seed measures ψ clockwise in the layout (memsyn_cli.kinematics.freudenstein._platform)
+        # the seed measures ψ clockwise in the layout (memsyn_cli.kinematics.freudenstein._platform):
+        # the platform's layout rotation that the pair asks is −(ψ_k − ψ_ref)
         pairs = np.radians(np.asarray(syn.precision_pairs_deg, float))
         err = nan.copy()
         for k, i in enumerate(at_conf):
-            err[i] = _wrap_deg(-ang[i] - (pairs[k, 1] - pairs[m.prb.reference, 1]))
+            err[i] = _wrap_deg(ang[i] + (pairs[k, 1] - pairs[m.prb.reference, 1]))
         return err, None
     pt = r.output_point
     if pt is None:

@@ -320,11 +320,11 @@ class Device:
         th = q[b3 + 2]
         c, s = np.cos(th), np.sin(th)
         x, y = self.r0[:, 0], self.r0[:, 1]
-        Rr = np.c_[c * x - s * y, s * x + c * y]
+        Rr = np.stack([c * x - s * y, s * x + c * y], axis=1)
         U[self.carried, 0] = q[b3] + Rr[:, 0] - x
         U[self.carried, 1] = q[b3 + 1] + Rr[:, 1] - y
         U[self.carried, 2] = th
-        return U, np.c_[-Rr[:, 1], Rr[:, 0]], Rr
+        return U, np.stack([-Rr[:, 1], Rr[:, 0]], axis=1), Rr
 
     # ---------------------------------------------------------------- internal forces and tangent
     def internal(self, q: np.ndarray, tangent: bool = True):
@@ -435,8 +435,9 @@ class Device:
             # f_xy · R″ r₀ on θ_b θ_b: the rigid map's second derivative
             lr = np.where(r == 0, 0, m - 3)  # the end node's x dof in the beam's local numbering
             np.add.at(S, (b, b), -(Fl[i, lr] * Rr[p, 0] + Fl[i, lr + 1] * Rr[p, 1]))
-            S += np.einsum("bia,bij,bjc->ac", T, Se, T, optimize=True)
-            fB += np.einsum("bia,bi->a", T, fc)
+            Tt = T.transpose(0, 2, 1)
+            S += (Tt @ (Se @ T)).sum(0)
+            fB += (Tt @ fc[:, :, None]).sum(0)[:, 0]
             saved.append((gr, W, T))
         g, G, H = self.cdrv.evaluate(q, nB)
         A = np.zeros((nB + nc, nB + nc))
@@ -453,7 +454,7 @@ class Device:
         dq[:nB] = xB
         for gr, W, T in saved:
             xe = T @ xB  # (B, 6)
-            xI = -(W[:, :, 6] + np.einsum("bij,bj->bi", W[:, :, :6], xe))
+            xI = -(W[:, :, 6] + (W[:, :, :6] @ xe[:, :, None])[:, :, 0])
             dq[gr["qI"].ravel()] = xI.ravel()
         return dq, x[nB:, 0], x[nB:, 1:]
 
