@@ -79,3 +79,17 @@ def test_beam_model_of_a_drawn_fourbar_against_the_continuum(drawn_fourbar):
     assert math.degrees(abs(st.q[3 * out + 2] - bodies[out, 2])) <= 0.1
     assert st.lam[0] == pytest.approx(torque, rel=0.03)
     assert math.degrees(abs(bodies[m.index["input"], 2] - target)) <= 1e-12
+
+
+def test_a_drawn_hinge_roots_and_all(drawn_fourbar):
+    """A hinge of specs/fourbar_function.yaml as memsyn draws it, beam and both pads elastic: its
+    stiffness within 2 % of the beam model's (the pads and the roots soften it ~1.2 %) and its
+    centre of elastic weights within 1 µm of the PRB joint, converging under refinement."""
+    spec, design, mat = drawn_fourbar
+    h = design.hinges[0]
+    hs = [ct.hinge_as_drawn(h, mat.E_MPa, mat.nu, spec.process.depth_um, across=n)[0] for n in (2, 3, 4)]
+    ks = [x.stiffness_uNum_per_rad / h.rotational_stiffness_uNum_per_rad for x in hs]
+    cs = [math.dist(x.elastic_center_um, h.joint_xy_um) for x in hs]
+    assert all(0.98 <= k <= 1.0 for k in ks)
+    assert all(c <= 1.0 for c in cs)
+    assert abs(ks[2] - ks[1]) < abs(ks[1] - ks[0]) and abs(cs[2] - cs[1]) < abs(cs[1] - cs[0])

@@ -139,6 +139,94 @@ def hinge_linear(center, R, w, a0_deg, sweep_deg, E, nu, depth, across=4, along=
     return LinearHinge(1.0 / cm, (float(Q[0]), float(Q[1])), C, b.ndofs)
 
 
+def _merge(parts):
+    """One triangle mesh from several (points (2, n), triangles (3, m)), coincident points merged,
+    every triangle counter-clockwise."""
+    sk = _skfem()
+    P = np.concatenate([p for p, _ in parts], axis=1)
+    offs = np.cumsum([0] + [p.shape[1] for p, _ in parts])
+    T = np.concatenate([t + o for (_, t), o in zip(parts, offs[:-1])], axis=1)
+    from scipy.spatial import cKDTree
+
+    edge = np.hypot(*(P[:, T[0]] - P[:, T[1]]))
+    rep = np.arange(P.shape[1])
+    for i, j in sorted(cKDTree(P.T).query_pairs(1e-6 * float(edge.min()))):
+        rep[max(i, j)] = rep[min(i, j)]  # pairs come sorted, so a representative is final when used
+    keep, inv = np.unique(rep, return_inverse=True)
+    P, T = P[:, keep], inv[T]
+    x, y = P[:, T]
+    area = (x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0])
+    T = np.where(area < 0, T[[0, 2, 1]], T)
+    return sk.MeshTri(P, T)
+
+
+def _grid(u, v, X):
+    """Structured triangles over the grid u × v, mapped by X(U, V) -> (x, y)."""
+    sk = _skfem()
+    m = sk.MeshTri.init_tensor(u, v)
+    return np.array(X(*m.p)), m.t
+
+
+def hinge_as_drawn(h, E: float, nu: float, depth: float, across: int = 3) -> tuple[LinearHinge, dict]:
+    """One hinge as memsyn draws it (memsyn_cli.hinges.geometry): the arc beam and both of its pads,
+    the pads' material elastic too (roots and all). The pin-side pad is clamped at its far end, the
+    socket-side pad's far end is rigid and loaded: stiffness and centre of elastic weights as drawn."""
+    from scipy.sparse.linalg import splu
+
+    sk = _skfem()
+    from skfem.models.elasticity import linear_elasticity
+
+    O = np.asarray(h.beam.center_um, float)
+    R, w = h.beam.radius_um, h.beam.width_um
+    a, sw = math.radians(h.beam.start_deg), math.radians(h.beam.sweep_deg)
+    b = a + sw
+    sgn = math.copysign(1.0, sw)
+    wp, g = h.pad_width_um, h.gap_um
+    half, plen = max(wp, w) / 2, g + wp
+    h_el = w / across
+    rb = np.linspace(-w / 2, w / 2, across + 1)
+    nout = max(1, int(math.ceil((half - w / 2) / h_el)))
+    rho = np.unique(np.r_[np.linspace(-half, -w / 2, nout + 1), rb, np.linspace(w / 2, half, nout + 1)])
+    lo, hi = min(a, b), max(a, b)
+    along = max(8, int(math.ceil((hi - lo) * R / h_el / 2)))
+    arc = _grid(np.linspace(lo, hi, along + 1), R + rb,
+                lambda t, r: (O[0] + r * np.cos(t), O[1] + r * np.sin(t)))
+    tau = np.linspace(0.0, plen, max(2, int(math.ceil(plen / (2 * h_el)))) + 1)
+    pads = []
+    for phi, back in ((a, sgn * np.array([math.sin(a), -math.cos(a)])), (b, sgn * np.array([-math.sin(b), math.cos(b)]))):
+        er = np.array([math.cos(phi), math.sin(phi)])
+        end = O + R * er
+        pads.append((end, back))
+    parts = [arc] + [_grid(tau, rho, lambda t, r, e=e, bk=bk: (e[0] + r * math.cos(ph) + t * bk[0],
+                                                                e[1] + r * math.sin(ph) + t * bk[1]))
+                     for (e, bk), ph in zip(pads, (a, b))]
+    mesh = _merge(parts)
+    basis = sk.Basis(mesh, sk.ElementVector(sk.ElementTriP2()))
+    lam, mu = plane_stress(E, nu)
+    K = sk.asm(linear_elasticity(lam, mu), basis) * depth
+    ix, iy = basis.split_indices()
+    loc = basis.doflocs[:, ix].T
+
+    def far(end, back):
+        """The pad's far edge: at plen along its direction, within its width across."""
+        side = np.array([-back[1], back[0]])
+        k = (np.abs((loc - end) @ back - plen) <= 1e-7 * plen) & (np.abs((loc - end) @ side) <= half * (1 + 1e-9))
+        return np.c_[ix[k], iy[k]]
+
+    clamp, rigid = far(*pads[0]), far(*pads[1])
+    P = pads[1][0] + plen * pads[1][1]
+    bm = Beam(basis, K, lam, mu, depth, clamp, rigid, basis.doflocs, basis.N)
+    T, nf = _rigid_T(bm, clamp, rigid, P)
+    Kr = (T.T @ K @ T).tocsc()
+    rhs = np.zeros((nf + 3, 3))
+    rhs[nf:, :] = np.eye(3)
+    C = splu(Kr).solve(rhs)[nf:, :]
+    C = 0.5 * (C + C.T)
+    cm = C[2, 2]
+    Q = (P[0] - C[2, 1] / cm, P[1] + C[2, 0] / cm)
+    return LinearHinge(1.0 / cm, (float(Q[0]), float(Q[1])), C, basis.N), {"mesh": mesh}
+
+
 # ----------------------------------------------------------------------------- geometrically nonlinear
 
 _I2 = np.eye(2)[:, :, None, None]
