@@ -217,3 +217,15 @@ def test_precision_pair_targets_sit_on_the_prb(fourbar, platform_design):
         at = np.isfinite(err)
         assert at.sum() == 3
         assert np.max(np.abs(dev[at] - err[at] - prb[at])) <= 1e-9 + 1e-9 * np.max(np.abs(prb))
+
+
+def test_an_actuator_that_cannot_drive_is_bad_input(fourbar):
+    """A force along the input link (normal to the motion of its point L) cannot turn it."""
+    from memsyn_cli.errors import InputError
+
+    spec, design = fourbar
+    L = np.asarray(design.prb.scaled(design.scale).joints["L"].xy_um)
+    along = math.degrees(math.atan2(L[1], L[0]))  # D is at the origin
+    with pytest.raises(InputError) as e:
+        validate(spec, design, actuation="force", steps=4, force={"link": "input", "point": "L", "direction_deg": along})
+    assert e.value.field == "validation.force"

@@ -223,7 +223,13 @@ def _relative(m: Model, q, a: int, b: int, J) -> tuple[np.ndarray, float]:
 
 def _prb_loads(m: Model, h_k: dict[str, float], q_prb) -> np.ndarray:
     """Σ_j k_j θ_j ∂θ_j/∂u_i for each reported driver i (virtual work of the PRB springs)."""
-    D = m.kin.jacobian(q_prb, m.torque_drivers)  # dq/du, exact
+    try:
+        D = m.kin.jacobian(q_prb, m.torque_drivers)  # dq/du, exact
+    except np.linalg.LinAlgError:
+        raise InputError("the actuator does not drive the linkage here (its direction is normal to the motion "
+                         "of its point, or a dead point): choose another point or direction",
+                         "validation.force" if len(m.torque_drivers) == 1 and m.torque_drivers[0].name == "force"
+                         else "validation.actuation") from None
     out = np.zeros(len(m.torque_drivers))
     for j, pj in m.prb.joints.items():
         a, b = m.index.get(pj.links[0], fr.GROUND), m.index.get(pj.links[1], fr.GROUND)
