@@ -167,14 +167,15 @@ def march(m: Model, grid: np.ndarray) -> tuple[list[Sample], bool]:
             if res is None:
                 ok = ok and _prb_at(m, t, hist[-1].q_prb) is None  # the PRB's own end is no failure of the device
                 break
-            hist = (hist + [res])[-3:]
+            hist = (hist + [res])[-4:]
             out[t] = res
     return [out[k] for k in sorted(out)], ok
 
 
 def _extrapolate(hist: list[Sample], t: float):
-    """Lagrange extrapolation of (q, λ) through the last (up to three) states: a predictor whose error
-    is O(h³), so the beams' axial stiffness does not see the chord error of a linear one."""
+    """Lagrange extrapolation of (q, λ) through the last (up to four) states: a cubic predictor whose
+    error is O(h⁴), so the beams' axial stiffness hardly sees its chord error (three Newton iterations
+    a step instead of four with a quadratic one)."""
     ts = [h.t for h in hist]
     q = np.zeros_like(hist[-1].state.q)
     lam = np.zeros_like(hist[-1].state.lam)
@@ -204,7 +205,7 @@ def _advance(m: Model, hist: list[Sample], t: float, cuts: int = 0) -> Sample | 
     if cuts >= MAX_CUTS:
         return None
     mid = _advance(m, hist, 0.5 * (last.t + t), cuts + 1)
-    return None if mid is None else _advance(m, (hist + [mid])[-3:], t, cuts + 1)
+    return None if mid is None else _advance(m, (hist + [mid])[-4:], t, cuts + 1)
 
 
 # ------------------------------------------------------------------------------------------ measures

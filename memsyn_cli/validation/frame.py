@@ -129,11 +129,10 @@ class Compiled:
 
     def evaluate(self, q: np.ndarray, nq: int):
         """g (n,), G (n, nq), H (n, nq): H holds ∂²g/∂θ_b² on each θ dof (the only second derivatives)."""
-        g = np.zeros(self.n)
-        G = np.zeros((self.n, nq))
-        H = np.zeros((self.n, nq))
-        np.add.at(g, self.rc, self.rs * q[3 * self.rb + 2])
-        np.add.at(G, (self.rc, 3 * self.rb + 2), self.rs)
+        n = self.n
+        g = np.bincount(self.rc, self.rs * q[3 * self.rb + 2], minlength=n).astype(float)  # (int when empty)
+        G = np.bincount(self.rc * nq + 3 * self.rb + 2, self.rs, minlength=n * nq).astype(float)
+        H = np.zeros(n * nq)
         if len(self.pc):
             b3 = 3 * self.pb
             th = q[b3 + 2]
@@ -142,12 +141,12 @@ class Compiled:
             Rx, Ry = c * x - s * y, s * x + c * y  # R r0
             dx, dy = self.d[:, 0], self.d[:, 1]
             sg = self.ps
-            np.add.at(g, self.pc, sg * (dx * (q[b3] + Rx - x) + dy * (q[b3 + 1] + Ry - y)))
-            np.add.at(G, (self.pc, b3), sg * dx)
-            np.add.at(G, (self.pc, b3 + 1), sg * dy)
-            np.add.at(G, (self.pc, b3 + 2), sg * (-dx * Ry + dy * Rx))  # d · R′ r0, R′ r0 = (-Ry, Rx)
-            np.add.at(H, (self.pc, b3 + 2), -sg * (dx * Rx + dy * Ry))  # d · R″ r0 = -d · R r0
-        return g, G, H
+            g = g + np.bincount(self.pc, sg * (dx * (q[b3] + Rx - x) + dy * (q[b3 + 1] + Ry - y)), minlength=n)
+            row = self.pc * nq + b3
+            G += np.bincount(np.concatenate([row, row + 1, row + 2]),  # d · R′ r0, R′ r0 = (-Ry, Rx)
+                             np.concatenate([sg * dx, sg * dy, sg * (-dx * Ry + dy * Rx)]), minlength=n * nq)
+            H += np.bincount(row + 2, -sg * (dx * Rx + dy * Ry), minlength=n * nq)  # d · R″ r0 = -d · R r0
+        return g, G.reshape(n, nq), H.reshape(n, nq)
 
 
 class Kinematics:
