@@ -35,11 +35,12 @@ def _root(version: bool = typer.Option(False, "--version", callback=_version, is
 @app.command()
 def synth(specs: List[Path] = typer.Argument(..., help="One or more spec files (YAML)."),
           out: Path = typer.Option(Path("out"), "-o", "--out", help="Output folder; each design goes to OUT/<name>/."),
-          formats: str = typer.Option("json,dxf,gds,png", "--formats",
-                                      help="Comma-separated outputs to write: json, dxf, gds, png (the pictures, "
-                                           "motion.gif and report.html), html (report.html), gif (motion.gif)."),
+          formats: str = typer.Option("json,dxf,gds,oas,svg,png", "--formats",
+                                      help="Comma-separated outputs to write: json, dxf, gds, oas, svg (mask.svg), "
+                                           "png (the pictures, motion.gif and report.html), html (report.html), "
+                                           "gif (motion.gif)."),
           quiet: bool = typer.Option(False, "-q", "--quiet", help="Print only errors and failed checks.")):
-    """Synthesise each spec and write design.json, mask.dxf, mask.gds and preview.png."""
+    """Synthesise each spec and write design.json, the masks (mask.gds/.oas/.dxf/.svg/.lyp, manifest.json) and preview.png."""
     from memsyn_cli.commands.synth import synth_many
 
     raise typer.Exit(synth_many(specs, out, formats.split(","), quiet))
@@ -51,12 +52,14 @@ def export(design: Path = typer.Argument(..., help="A design.json written by `me
            gds: bool = typer.Option(False, "--gds", help="Write mask.gds (1 µm unit, 1 nm grid)."),
            png: bool = typer.Option(False, "--png", help="Write preview.png."),
            report: bool = typer.Option(False, "--report", help="Write report.html (self-contained) and motion.gif."),
+           oas: bool = typer.Option(False, "--oas", help="Write mask.oas (OASIS, 1 nm grid)."),
+           svg: bool = typer.Option(False, "--svg", help="Write mask.svg (a picture of the mask)."),
            dxf_version: str = typer.Option("R2010", "--dxf-version", help="R2010 (default) or R12."),
            out: Optional[Path] = typer.Option(None, "-o", "--out", help="Output folder (default: beside DESIGN.json).")):
     """Re-export masks and previews from a saved design, without re-synthesis."""
     from memsyn_cli.commands.export import export_design
 
-    raise typer.Exit(export_design(design, dxf, gds, png, dxf_version, out, report))
+    raise typer.Exit(export_design(design, dxf, gds, png, dxf_version, out, report, oas=oas, svg=svg))
 
 
 @app.command()

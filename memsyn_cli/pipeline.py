@@ -12,6 +12,7 @@ from __future__ import annotations
 from memsyn_cli import design_loop, kinematics, scale
 from memsyn_cli.design import Design
 from memsyn_cli.layout import build as layout
+from memsyn_cli.layout import frame
 from memsyn_cli.mechanics.materials import resolve
 from memsyn_cli.spec.design import DesignSpec
 from memsyn_cli.topology import graph
@@ -32,6 +33,7 @@ def run(spec: DesignSpec) -> Design:
                       motion_scaled=out.motion_note is not None, scale_note=out.motion_note)
         if out.drawn is not None and out.drawn.fits:  # never draw overlapping shapes
             design["layout"] = layout.to_layout(kin.prb.scaled(out.scale), out.drawn, spec.layout)
+            design["layout"] = frame.complete(design["layout"], spec, spec.name)  # etch, die, text, marks
             checks.append(layout.validity(design["layout"]))
             if spec.validation.enabled:  # how the drawn device really moves (memsyn_cli.validation)
                 from memsyn_cli.validation import validate

@@ -13,6 +13,7 @@ from shapely.geometry import Polygon
 from memsyn_cli.design import Design
 from memsyn_cli.export import dxf, gds
 from memsyn_cli.export.files import write_files
+from memsyn_cli.export.rings import outlines
 
 
 def shapes(layer):
@@ -66,7 +67,7 @@ def test_gds_read_back(platform_design, tmp_path):
     (cell,) = lib.top_level()
     for layer in d.layout.layers.values():
         got = [p for p in cell.polygons if p.layer == layer.layer and p.datatype == layer.datatype]
-        assert len(got) == len(layer.polygons)
+        assert len(got) == sum(len(outlines(p)) for p in layer.polygons)  # holes as keyhole outlines
         assert sum(p.area() for p in got) == pytest.approx(sum(s.area for s in shapes(layer)), rel=1e-9)
         union = shapely.union_all([Polygon(p.points) for p in got])
         assert union.symmetric_difference(shapely.union_all(shapes(layer))).area < 1e-6
@@ -83,7 +84,7 @@ def test_dxf_read_back(platform_design, tmp_path):
         name = dxf.layer_name(layer.layer, layer.datatype)
         got = [Polygon(np.asarray(e.get_points("xy"))) for e in msp.query(f'LWPOLYLINE[layer=="{name}"]')]
         assert all(e.closed for e in msp.query(f'LWPOLYLINE[layer=="{name}"]'))
-        assert len(got) == len(layer.polygons)
+        assert len(got) == sum(len(outlines(p)) for p in layer.polygons)
         assert sum(p.area for p in got) == pytest.approx(sum(s.area for s in shapes(layer)), rel=1e-6)
 
 
@@ -92,7 +93,8 @@ def test_dxf_r12(platform_design, tmp_path):
     dxf.write(platform_design.layout, path, "R12")
     doc = ezdxf.readfile(str(path))
     assert doc.dxfversion == "AC1009"
-    assert len(doc.modelspace().query("POLYLINE")) == sum(len(l.polygons) for l in platform_design.layout.layers.values())
+    assert len(doc.modelspace().query("POLYLINE")) == sum(len(outlines(p)) for l in platform_design.layout.layers.values()
+                                                         for p in l.polygons)
 
 
 def test_design_json_round_trip_and_deterministic_export(platform_design, tmp_path):

@@ -10,7 +10,7 @@ from memsyn_cli.commands import error
 
 
 def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str, out: Path | None,
-                  report: bool = False) -> int:
+                  report: bool = False, oas: bool = False, svg: bool = False) -> int:
     from memsyn_cli.design import load
     from memsyn_cli.errors import InputError
     from memsyn_cli.export.dxf import VERSIONS
@@ -22,9 +22,9 @@ def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str,
         design = load(path)
     except InputError as err:
         return error(err)
-    formats = [f for f, on in (("dxf", dxf), ("gds", gds), ("png", png), ("gif", report), ("html", report)) if on] \
-        or ["dxf", "gds", "png"]
-    if design.layout is None and set(formats) & {"dxf", "gds"}:
+    chosen = (("dxf", dxf), ("gds", gds), ("oas", oas), ("svg", svg), ("png", png), ("gif", report), ("html", report))
+    formats = [f for f, on in chosen if on] or ["dxf", "gds", "oas", "svg", "png"]
+    if design.layout is None and set(formats) & {"dxf", "gds", "oas", "svg"}:
         return error(f"{path}: the design has no layout (its hinges did not fit); nothing to export as a mask", 1)
     folder = out or path.parent
     if (why := folder_error(folder)):

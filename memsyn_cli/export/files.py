@@ -13,7 +13,7 @@ import tempfile
 from pathlib import Path
 from typing import Callable
 
-FORMATS = ("json", "dxf", "gds", "png", "html", "gif")  # png: the pictures, and with them motion.gif and report.html
+FORMATS = ("json", "dxf", "gds", "oas", "svg", "png", "html", "gif")  # png: the pictures, and with them motion.gif and report.html
 Writers = dict[str, Callable[[Path], None]]
 
 
@@ -72,14 +72,9 @@ def design_writers(design, formats, dxf_version: str = "R2010") -> Writers:
     if "json" in formats:
         w["design.json"] = lambda p: p.write_text(design.to_json() + "\n", encoding="utf-8")
     if design.layout is not None:
-        if "dxf" in formats:
-            from memsyn_cli.export import dxf
+        from memsyn_cli.export import mask
 
-            w["mask.dxf"] = lambda p: dxf.write(design.layout, p, dxf_version)
-        if "gds" in formats:
-            from memsyn_cli.export import gds
-
-            w["mask.gds"] = lambda p: gds.write(design.layout, design.name, p)
+        w.update(mask.writers(design, formats, dxf_version))  # mask.gds/.oas/.dxf/.svg/.lyp
     if "png" in formats:
         if design.prb is not None:
             from memsyn_cli.export import preview
@@ -100,6 +95,8 @@ def design_writers(design, formats, dxf_version: str = "R2010") -> Writers:
         from memsyn_cli.export import report
 
         w["report.html"] = lambda p: report.write(design, p)
+    if design.layout is not None:  # last: the SHA-256 of every file above, as written
+        w.update(mask.manifest_writer(design, w, formats, dxf_version))
     return w
 
 

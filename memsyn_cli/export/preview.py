@@ -14,6 +14,8 @@ import numpy as np
 
 from memsyn_cli.export.figure import COLOURS, box_of, figure, grow, message, save, set_box
 
+PREVIEW_VERTICES = 200_000  # per kind of part; beyond, outlines are thinned (the masks keep every vertex)
+
 
 def _prb_segments(prb, conf) -> tuple[list, list]:
     """(solid segments, dotted segments of virtual links) of the PRB linkage at a configuration."""
@@ -33,18 +35,21 @@ def _prb_segments(prb, conf) -> tuple[list, list]:
     return solid, dotted
 
 
-def _paths(polys) -> list:
+def _compound(polys):
+    """One matplotlib Path of many polygons' rings, built from their arrays; a huge group is thinned
+    to about PREVIEW_VERTICES vertices (every k-th vertex: a picture, the masks keep them all)."""
     from matplotlib.path import Path as MPath
 
-    out = []
-    for rings in polys:
-        verts, codes = [], []
-        for ring in rings:
-            r = np.asarray(ring, float)
-            verts += list(r) + [r[0]]
-            codes += [MPath.MOVETO] + [MPath.LINETO] * (len(r) - 1) + [MPath.CLOSEPOLY]
-        out.append(MPath(np.asarray(verts), codes))
-    return out
+    rings = [np.asarray(r, float) for rings in polys for r in rings]
+    step = -(-sum(len(r) for r in rings) // PREVIEW_VERTICES)
+    if step > 1:
+        rings = [r[::step] if len(r) >= 3 * step else r for r in rings]
+    verts = np.concatenate([np.vstack([r, r[:1]]) for r in rings])
+    codes = np.full(len(verts), MPath.LINETO, dtype=MPath.code_type)
+    ends = np.cumsum([len(r) + 1 for r in rings])
+    codes[np.r_[0, ends[:-1]]] = MPath.MOVETO
+    codes[ends - 1] = MPath.CLOSEPOLY
+    return MPath(verts, codes)
 
 
 def _device_groups(design, prb) -> dict[str, list]:
@@ -106,7 +111,7 @@ def _draw_device(ax, groups) -> None:
         if not polys:
             continue
         st = dict(STYLE.get(kind, STYLE["link"]))
-        coll = PatchCollection([PathPatch(p) for p in _paths(polys)], facecolors=st.pop("fc"), edgecolors="#333333",
+        coll = PatchCollection([PathPatch(_compound(polys))], facecolors=st.pop("fc"), edgecolors="#333333",
                                linewidths=0.4, hatch=st.pop("hatch", None), zorder=1, **st)
         ax.add_collection(coll, autolim=False)
 
@@ -120,7 +125,7 @@ def _moved_outlines(design, prb) -> list:
     for p in design.layout.layers["device"].polygons:
         if not p.tag.startswith("link:"):
             continue
-        xy = np.asarray(p.exterior + p.exterior[:1])
+        xy = np.vstack([p.exterior, p.exterior[:1]])
         for k in ends:
             rot, origin, shift = rigid_motion(prb, p.tag[5:], prb.configurations[k])
             if rot == 0.0 and shift == (0.0, 0.0):

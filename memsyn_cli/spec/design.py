@@ -6,6 +6,7 @@ from typing import Annotated, Literal
 
 from pydantic import Field, StrictInt, model_validator
 
+from memsyn_cli.layout.layers import DEFAULT_LAYERS, REQUIRED_LAYERS
 from memsyn_cli.spec.base import Name, Positive, Strict
 from memsyn_cli.spec.material import MaterialSpec, ProcessSpec
 from memsyn_cli.spec.mechanism import Mechanism
@@ -30,10 +31,20 @@ class LayerSpec(Strict):
 
 
 def _default_layers() -> dict[str, LayerSpec]:
-    return {"device": LayerSpec(layer=1), "anchor": LayerSpec(layer=2), "marker": LayerSpec(layer=10)}
+    """The default map (memsyn_cli.layout.layers): device 1/0, anchor 2/0, etch 3/0 (the printing
+    layer), release 4/0, marker 10/0, drc 11/0, die 20/0, text 21/0. A spec's `layout.layers`
+    replaces it whole; a default layer left out of it is not drawn."""
+    return {name: LayerSpec(layer=i.layer, datatype=i.datatype) for name, i in DEFAULT_LAYERS.items()}
 
 
-REQUIRED_LAYERS = ("device", "anchor", "marker")
+class DieSpec(Strict):
+    """The die frame around the device: outline, the design name and memsyn version as polygon text, marks."""
+
+    margin_um: Positive = Field(200.0, ge=1.0, le=1e5)  # from the etched trench band to the die edge
+    text: bool = True  # the design name and memsyn version, printed (on the etch and text layers)
+    text_um: Positive = Field(40.0, ge=1.0, le=1e4)  # text height (shrunk to fit the die width)
+    marks: bool = False  # alignment crosses in the four corners, printed
+    mark_um: Positive = Field(100.0, ge=1.0, le=1e4)  # cross arm length
 
 
 class LayoutSpec(Strict):
@@ -41,6 +52,7 @@ class LayoutSpec(Strict):
     link_width_um: Positive | None = Field(None, le=1e4)  # default: sized from the hinges
     arc_tolerance_um: Positive = Field(0.01, ge=1e-3, le=10.0)  # max chord deviation when arcs become polygons (>= the 1 nm grid)
     layers: dict[str, LayerSpec] = Field(default_factory=_default_layers)
+    die: DieSpec = DieSpec()
 
     @model_validator(mode="after")
     def _layers(self):
@@ -48,6 +60,11 @@ class LayoutSpec(Strict):
         if missing:
             raise ValueError(f"layers: {', '.join(missing)} missing from the layer map (it needs "
                              f"{', '.join(REQUIRED_LAYERS)})")
+        seen: dict[tuple[int, int], str] = {}
+        for name, spec in self.layers.items():
+            if (other := seen.setdefault((spec.layer, spec.datatype), name)) != name:
+                raise ValueError(f"layers: {other} and {name} are both {spec.layer}/{spec.datatype}; "
+                                 "each layer needs its own GDS layer/datatype")
         return self
 
 
