@@ -1,7 +1,7 @@
 """The printing layer: what the etch removes.
 
     etch = ((device ∪ anchor) ⊕ (trench + tol)) − (device ∪ anchor)   the trench band
-           ∪ enclosed field islands too small to keep                  (slivers, loose parts)
+           ∪ the parts of enclosed field islands too narrow to keep    (slivers, loose parts)
            ∪ release holes ∪ printed text and marks
 
 A band of the minimum trench around every silicon polygon, not the whole die minus the silicon:
@@ -9,9 +9,10 @@ deep reactive-ion etching is aspect-ratio dependent (narrow trenches etch slower
 fields, so a mask of uniform trenches etches through evenly and finishes at the same time),
 open areas load the plasma and notch at the buried oxide of SOI, and the unetched field keeps
 the device layer stiff and flat around the device. The field left between bands stays — except
-an island enclosed by the band that would not survive on its own: narrower than the minimum
-line (a sliver) or, on SOI, than twice the HF undercut (it would be released and float into the
-mechanism). Those are etched away too.
+the parts of an island enclosed by the band that would not survive on their own: narrower than
+the minimum line (slivers) or, on SOI, than twice the HF undercut (they would be released and
+float into the mechanism). Those parts (the island less its morphological opening by that
+half-width) are etched away too.
 
 The band is drawn by `shapely.buffer` with arcs whose chords lie inside the circle; it is made
 `tol` wider so that the chords never bring a trench below its nominal width (DESIGN.md §5).
@@ -56,9 +57,9 @@ def etch_region(layout, trench: float, tol: float, keep_r: float, extra=()):
     parts = [grown.difference(si)]
     for poly in getattr(grown, "geoms", [grown]):
         for hole in poly.interiors:  # field enclosed by the band: keep it only if it can stand on its own
-            island = Polygon(hole)
-            if island.buffer(-keep_r).is_empty:
-                parts.append(island.difference(si))
+            for island in polygons(Polygon(hole).difference(grown)):
+                kept = island.buffer(-keep_r).buffer(keep_r, quad_segs=quad_segs(keep_r, tol))  # its wide parts
+                parts.append(island.difference(kept))
     if "release" in layout.layers:
         parts += [Polygon(p.exterior, p.holes) for p in layout.layers["release"].polygons]
     parts += list(extra)

@@ -7,8 +7,8 @@ prints, on `etch`), and optional alignment crosses (printed). A layer missing fr
 layer map is not drawn.
 
 Printed text and marks are sized for the process: gdstk's glyph strokes are 1/8 of the text
-height, so the height is at least 8 × max(minimum trench, minimum line): each etched stroke is a
-full trench and each silicon gap between strokes a full line.
+height and its thinnest features ('-', '_', the dot in '0') 1/16, so the height is at least
+16 × max(minimum trench, minimum line): every etched stroke is at least a trench wide.
 """
 
 from __future__ import annotations
@@ -23,7 +23,7 @@ from memsyn_cli import __version__
 from memsyn_cli.layout import etch as etching
 from memsyn_cli.layout.model import LayerData, Layout, PolygonData
 
-STROKE_PER_HEIGHT = 1 / 8  # gdstk.text: a glyph's stroke is size / 8
+STROKE_PER_HEIGHT = 1 / 16  # gdstk.text: the thinnest glyph feature is size / 16 (strokes size / 8)
 
 
 def label(name: str) -> str:
