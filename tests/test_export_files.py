@@ -206,10 +206,13 @@ def test_svg_draws_every_layer_exactly(platform_design, tmp_path):
 
 def test_svg_of_a_huge_layout_is_simplified(monkeypatch, tmp_path):
     monkeypatch.setattr(svg, "PREVIEW_VERTICES", 1000)
-    layout = Layout(layers={"device": LayerData(layer=1, polygons=[PolygonData(star(4000) + [1000 * k, 0]) for k in range(3)])})
+    polys = [PolygonData(star(4000 + 2 * k) + [1000 * k, 0]) for k in range(3)]
+    layout = Layout(layers={"device": LayerData(layer=1, polygons=polys)})
     svg.write(layout, tmp_path / "m.svg")
     rings = _svg_paths(tmp_path / "m.svg")["device"]
     assert len(rings) == 3 and sum(len(r) for r in rings) < 3 * 4000
+    for ring, p in zip(rings, polys):  # within the tolerance of the original (1/5000 of the drawing)
+        assert Polygon(ring).symmetric_difference(Polygon(p.exterior)).area < 0.05 * Polygon(p.exterior).area
 
 
 # --- the commands ------------------------------------------------------------------------------

@@ -28,14 +28,16 @@ def _oriented(r: np.ndarray, ccw: bool) -> np.ndarray:
 
 
 def _simplified(rings: list[np.ndarray], tol: float) -> list[np.ndarray]:
+    """Every ring simplified by tol, vectorised: one flat coordinate array in, one out."""
     import shapely
 
-    out = []
-    for g in shapely.simplify(shapely.linearrings([np.vstack([r, r[:1]]) for r in rings]), tol):
-        c = shapely.get_coordinates(g)[:-1]
-        if len(c) >= 3:
-            out.append(c)
-    return out
+    closed = [np.vstack([r, r[:1]]) for r in rings]
+    ids = np.repeat(np.arange(len(closed)), [len(c) for c in closed])
+    geoms = shapely.simplify(shapely.linearrings(np.concatenate(closed), indices=ids), tol)
+    coords, which = shapely.get_coordinates(geoms, return_index=True)
+    ends = np.searchsorted(which, np.arange(len(geoms) + 1))
+    out = [coords[a: b - 1] for a, b in zip(ends[:-1], ends[1:])]
+    return [c for c in out if len(c) >= 3]
 
 
 def _path_data(polys, simplify: float | None) -> str:
