@@ -5,7 +5,7 @@ N = 1000 / 10k (and 100k with MEMSYN_BENCH_BIG=1: minutes, GBs of files):
 - layout model + GDS write  vs  gdstk.Polygon + write_gds       (target: within 3x at 100k, < 1 GB)
 - layout model + OASIS      vs  gdstk write_oas
 - layout model + DXF        vs  ezdxf add_lwpolyline + saveas  (target: within 1.2x; memsyn streams)
-- export of a design with N polygons: GDS + preview.png         (target: within 10x raw GDS, < 1 GB)
+- export of the platform design with N polygons more: GDS + preview.png (target: within 10x raw GDS, < 1 GB)
 - a 10 x 10 array of the platform device (device, anchor, etch, text) to GDS, OASIS, DXF.
 
 `python bench/bench_export.py [N ...]` runs each step once in a fresh process (so each peak RSS is
@@ -118,8 +118,8 @@ def platform():
 
 
 def export_design(n: int):
-    """A design whose layout holds n random polygons, exported as GDS and preview.png."""
-    from memsyn_cli.export.files import write_files
+    """A design whose layout holds n random polygons more: mask.gds and preview.png (H13's picture)."""
+    from memsyn_cli.export import gds, preview
     from memsyn_cli.layout.model import LayerData, Layout, PolygonData
 
     d = platform()
@@ -128,7 +128,8 @@ def export_design(n: int):
     layers["device"] = LayerData(layer=dev.layer, datatype=dev.datatype,
                                  polygons=list(dev.polygons) + [PolygonData(a) for a in arrays(n)])
     big = d.model_copy(update={"layout": Layout(layers=layers, bbox_um=d.layout.bbox_um)})
-    write_files(big, TMP / f"export{n}", ["gds", "png"])
+    gds.write(big.layout, big.name, TMP / f"export{n}.gds")
+    preview.draw(big, TMP / f"export{n}.png")
 
 
 def array_10x10():
@@ -184,9 +185,16 @@ STEPS = {"memsyn GDS": "memsyn_gds", "raw gdstk GDS": "raw_gds", "memsyn OASIS":
 
 
 def _child(fn: str, n: int) -> None:
+    import ezdxf  # noqa: F401  (imports are not the step: load them first)
+    import gdstk  # noqa: F401
+
+    from memsyn_cli.export import dxf, gds, preview  # noqa: F401
+    from memsyn_cli.export.figure import figure
+
     arrays(n)
     if fn == "export_design":
         platform()
+        figure()  # matplotlib's first figure: font cache, backends
     base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     t0 = time.process_time()  # CPU time: the machine is shared, wall time is noise
     globals()[fn](n)
