@@ -8,17 +8,23 @@
         stop at the first candidate that passes; otherwise change what the loop may change and go round
 
 What the loop may change:
-- the drawn scale, for a task of angles only (memsyn_cli.scale: positions are the user's);
+- the drawn scale, for a task of angles only (memsyn_cli.scale: positions are the user's). Once a
+  validated device misses its target, the loop jumps to the scale the error asks for (the error
+  falls as a power of the scale, measured from the validated rounds) instead of trying every one;
 - the hinge variant: the arc's sweep, when the spec does not fix it. A longer sweep fits the
   same profiles into a smaller radius, and the hinge keeps its centre better under the joint
-  forces: its translational stiffness grows against its rotational one (docs/design-loop.md).
+  forces: its translational stiffness grows against its rotational one (docs/design-loop.md);
+- the hinge sizes, from what the validation measured (`learn`): a beam strained beyond the limit
+  by the joint forces is lengthened, a pin that meets its socket gets a wider clearance.
 Every round is recorded (`design_loop[]` in design.json): what changed, its figures, how far it
-got and why it stopped there. Where nothing passes at the size asked for, a failed `scale` check
-says what would make it fit (larger poses by a factor, a shallower etch, a thinner beam).
+got and why it went on or stopped. Where nothing passes at the size asked for, a failed `scale`
+check says what would make it fit (larger poses by a factor, a shallower etch, a thinner beam);
+where no drawn device meets its budget, a failed `design-loop` check names what limits it.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Any, Callable, Literal
@@ -104,25 +110,39 @@ def _hinge_figures(prb: PrbLinkage, hinges: list[Hinge]) -> dict[str, float]:
             "hinge_strain_max": max(h.peak_strain_at_required for h in hinges)}
 
 
+@dataclass(frozen=True)
+class _Learnt:
+    """What validations taught the loop about each joint's hinge."""
+
+    strain: dict = field(default_factory=dict)  # joint -> device peak strain / pure-couple figure
+    gap: dict = field(default_factory=dict)  # joint -> the clearance its pin needs (µm)
+
+    def __bool__(self) -> bool:
+        return bool(self.strain or self.gap)
+
+
 class _Candidates:
-    """Judging one (scale, sweep) candidate stage by stage; hinge sizes are scale-free, so kept per sweep."""
+    """Judging one candidate stage by stage. Hinge sizes are scale-free: kept per (sweep, adjustments)."""
 
     def __init__(self, prb, spec, material, process=None, hspec=None):
         self.prb, self.spec, self.material = prb, spec, material
         self.process = process or spec.process
         self.hspec = hspec or spec.hinges
-        self._sizes: dict[float, dict] = {}
+        self._sizes: dict = {}
 
-    def sizes(self, sweep: float):
-        if sweep not in self._sizes:
+    def sizes(self, sweep: float, learnt: _Learnt | None = None):
+        learnt = learnt or _Learnt()
+        key = (sweep, tuple(sorted(learnt.strain.items())), tuple(sorted(learnt.gap.items())))
+        if key not in self._sizes:
             hs = self.hspec.model_copy(update={"sweep_deg": sweep})
-            self._sizes[sweep] = substitute.size(self.prb, self.material, self.process, hs, self.spec.layout)
-        return self._sizes[sweep]
+            self._sizes[key] = substitute.size(self.prb, self.material, self.process, hs, self.spec.layout,
+                                               learnt.strain, learnt.gap)
+        return self._sizes[key]
 
-    def cheap(self, s: float, sweep: float) -> _Judged:
+    def cheap(self, s: float, sweep: float, learnt: _Learnt | None = None) -> _Judged:
         """Place the hinges and judge them without polygons."""
         scaled = self.prb.scaled(s)
-        hinges = substitute.place(scaled, self.sizes(sweep), self.material, self.process)
+        hinges = substitute.place(scaled, self.sizes(sweep, learnt), self.material, self.process)
         hs = self.hspec.model_copy(update={"sweep_deg": sweep})
         return _Judged(s, sweep, hinges, substitute.checks(hinges, self.material, scaled, hs), "hinges",
                        figures=_hinge_figures(scaled, hinges))
@@ -138,65 +158,143 @@ class _Candidates:
         return self.draw(j, COARSE_TOL_UM) if j.passed else j
 
 
-Validate = Callable[[PrbLinkage, list[Hinge], build.Drawn], Any]
+Validate = Callable[[float, list[Hinge]], Any]  # (drawn scale, hinges as placed) -> Validation (with .checks)
+MAX_RESIZE = 3  # rounds of re-sizing one candidate's hinges from its validation
 
 
 def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate | None = None) -> Outcome:
     """Hinges and drawing for a PRB linkage: the first candidate that passes every check, the
     smallest scale first (only the spec's, for a task of positions), each scale's hinge variants
-    in turn. `validate(scaled_prb, hinges, drawn)` returns the drawn device's validation (an object
-    with `.checks`); without it the loop stops at the drawn device."""
+    in turn. `validate(scale, hinges)` returns the drawn device's validation (an object with
+    `.checks`); where it fails on strain or on a closing gap, the same candidate is re-sized from
+    what it measured (learn) before the loop moves on; without it the loop stops at the drawn device."""
     lspec = spec.layout
     cands = _Candidates(prb, spec, material)
     rounds: list[LoopRound] = []
     sweeps = list(_sweeps(spec.hinges))
     best: _Judged | None = None
     prev: tuple[float, float] | None = None
+    # learnt from validations. Strain factors carry to later candidates (the joint forces shrink as the
+    # device grows, so they err on the safe side); a widened clearance is one candidate's own
+    learnt = _Learnt()
+    note = ""  # what the last decision changed besides scale and sweep
 
     def record(j: _Judged, stop: str) -> None:
-        nonlocal prev
+        nonlocal prev, note
         if prev is None:
             changed = "first candidate"
         else:
             what = [f"scale {prev[0]:g} → {j.scale:g}"] if j.scale != prev[0] else []
             what += [f"hinge sweep {prev[1]:g}° → {j.sweep:g}°"] if j.sweep != prev[1] else []
+            what += [note] if note else []
             changed = ", ".join(what) or "nothing"
-        prev = (j.scale, j.sweep)
+        prev, note = (j.scale, j.sweep), ""
         rounds.append(LoopRound(round=len(rounds) + 1, scale=j.scale, sweep_deg=j.sweep, changed=changed,
                                 reached=j.reached, passed=j.passed, failed=j.failed(), figures=j.figures, stop=stop))
 
+    floor = 0.0  # the smallest scale the validated error asks for (angles only)
+    seen: list[tuple[float, float]] = []  # (scale, the device's target error there), to learn how it falls
     for s in scales.candidates(lspec.scale, angles):
+        if s < floor and s != scales.SCALES[-1]:
+            continue  # the validated device says this scale is too small: not even drawn
+        missed = None  # the smallest target error a candidate at this scale reached
         for sweep in list(sweeps):
-            j = cands.cheap(s, sweep)
-            if j.passed:
-                j = cands.draw(j, COARSE_TOL_UM)
+            learnt = _Learnt(learnt.strain)
+            for attempt in range(MAX_RESIZE + 1):
+                j = cands.cheap(s, sweep, learnt)
                 if j.passed:
-                    j = cands.draw(j, lspec.arc_tolerance_um)
-            if not j.passed:
-                free = j.scale_free()
-                if free:
-                    sweeps.remove(sweep)
-                    why = f"{', '.join(free)} fail at any scale: this hinge variant is dropped"
-                else:
-                    why = "does not fit at this scale"
-                record(j, why)
-                if best is None or best.reached == "hinges" and j.reached != "hinges":
-                    best = j
-                continue
-            if validate is not None:
-                v = validate(prb.scaled(s), j.hinges, j.drawn)
+                    j = cands.draw(j, COARSE_TOL_UM)
+                    if j.passed:
+                        j = cands.draw(j, lspec.arc_tolerance_um)
+                if not j.passed:
+                    free = j.scale_free()
+                    if free and not learnt:
+                        sweeps.remove(sweep)
+                        why = f"{', '.join(free)} fail at any scale: this hinge variant is dropped"
+                    else:
+                        why = "does not fit at this scale"
+                    record(j, why)
+                    if best is None or best.reached == "hinges" and j.reached != "hinges":
+                        best = j
+                    break
+                if validate is None:
+                    record(j, "every check passes: stop")
+                    return _finish(j, rounds, angles, lspec, ok=True, text=_chosen(j, lspec, angles))
+                v = validate(s, j.hinges)
                 j = _Judged(j.scale, j.sweep, j.hinges, j.checks + list(v.checks), "validated", j.drawn, v,
                             {**j.figures, **validation_figures(v)})
-                if not j.passed:
-                    record(j, "the drawn device misses its budget: the loop changes the design")
-                    if best is None or best.validation is None or _worse(best, j):
-                        best = j
+                if j.passed:
+                    record(j, "every check passes, the drawn device's validation too: stop")
+                    return _finish(j, rounds, angles, lspec, ok=True, text=_chosen(j, lspec, angles))
+                if best is None or best.validation is None or _worse(best, j):
+                    best = j
+                err, budget = _target(v)
+                if err is not None and budget and err > budget:
+                    missed = err if missed is None else min(missed, err)
+                new, what = learn(learnt, j, material)
+                if new != learnt and attempt < MAX_RESIZE:
+                    record(j, f"the drawn device misses its budget; its hinges re-sized from its validation: {what}")
+                    learnt, note = new, what
                     continue
-            record(j, "every check passes: stop")
-            return _finish(j, rounds, angles, lspec, ok=True, text=_chosen(j, lspec, angles))
+                record(j, "the drawn device misses its budget: the loop moves to the next candidate")
+                break
         if not sweeps:
             break
+        if angles and missed is not None:
+            seen.append((s, missed))
+            floor = needed_scale(seen, _target(best.validation)[1])
+            note = f"scale raised: the validated error {missed:.3g}° asks for ≥ {floor:.3g}"
     return _failed(prb, spec, material, cands, best, rounds, angles)
+
+
+def _target(v) -> tuple[float | None, float | None]:
+    """The device's error against the spec's target, and its budget (angles or µm, whichever the task has)."""
+    budget = getattr(v, "budget", {}) or {}
+    for key in ("target_error_deg_max", "target_error_um_max", "path_error_um_max"):
+        val = getattr(v, key, None)
+        if val is not None and key in budget:
+            return float(val), float(budget[key])
+    return None, None
+
+
+def needed_scale(seen: list[tuple[float, float]], budget: float) -> float:
+    """The scale at which the device's error would meet the budget (with a 10 % margin). The error
+    falls as a power of the scale: the joint forces fall as 1/L and the hinges' translation with them,
+    against links L long. The power is measured from the last two validated scales (1 from one)."""
+    (s1, e1) = seen[-1]
+    p = 1.0
+    if len(seen) >= 2:
+        s0, e0 = seen[-2]
+        if s1 > s0 and e0 > e1 > 0:
+            p = min(2.0, max(0.5, math.log(e0 / e1) / math.log(s1 / s0)))
+    return s1 * (1.1 * e1 / budget) ** (1 / p) if e1 > budget > 0 else s1
+
+
+def learn(learnt: _Learnt, j: _Judged, material) -> tuple[_Learnt, str]:
+    """Hinge sizes from a failed validation. A beam whose strain under the joint forces (axial and
+    force-induced bending included) exceeds the limit is lengthened by that ratio over the
+    pure-couple figure it was sized by (bending strain ~ 1/R at a given rotation), with a 2 % margin.
+    A joint whose pin meets its socket gets the clearance its pin used, a quarter more and 0.5 µm:
+    the pin and socket part as the hinge's rotation centre drifts, which no scale changes. (Not while
+    the target is missed too: a wider clearance means a larger, softer arc, and a larger device, which
+    the target asks for, may open the gap by itself.)"""
+    strain, gap, what = dict(learnt.strain), dict(learnt.gap), []
+    failed = {c.name for c in j.checks if not c.passed}
+    by_joint = {h.joint: h for h in j.hinges}
+    for hv in j.validation.hinges:
+        h = by_joint.get(hv.joint)
+        if h is None:
+            continue
+        if "validation-strain" in failed and hv.peak_strain > material.strain_limit and h.peak_strain_at_required > 0:
+            f = hv.peak_strain / h.peak_strain_at_required * 1.02
+            if f > strain.get(hv.joint, 1.0):
+                strain[hv.joint] = f
+                what.append(f"beam {hv.joint} sized for {f:.2f}× the pure-couple strain")
+        if "validation-contact" in failed and "validation-target" not in failed and hv.min_gap_um <= 0:
+            g = h.gap_um + 1.25 * -hv.min_gap_um + 0.5
+            gap[hv.joint] = g
+            what.append(f"joint {hv.joint} clearance {h.gap_um:.1f} → {g:.1f} µm")
+    return _Learnt(strain, gap), "; ".join(what)
 
 
 def validation_figures(v) -> dict[str, float]:
@@ -228,8 +326,8 @@ def _chosen(j: _Judged, lspec, angles: bool) -> str:
     return f"scale {j.scale:g}, as the spec asks"
 
 
-def _finish(j: _Judged, rounds, angles, lspec, ok: bool, text: str) -> Outcome:
-    checks = j.checks + [check("scale", ok, text)]
+def _finish(j: _Judged, rounds, angles, lspec, ok: bool, text: str, name: str = "scale") -> Outcome:
+    checks = j.checks + [check(name, ok, text)]
     return Outcome(j.scale, j.hinges, j.drawn if j.reached != "hinges" else None, checks, rounds,
                    scales.motion_note(j.scale, angles), j.validation)
 
@@ -242,7 +340,7 @@ def _failed(prb, spec, material, cands, best: _Judged | None, rounds, angles) ->
     s = best.scale
     if best.validation is not None:
         text = (f"no candidate's drawn device meets its budget (best: scale {s:g}, hinge sweep {best.sweep:g}°, "
-                f"failing {', '.join(best.failed())})")
+                f"failing {', '.join(best.failed())}); what limits it: {limit(prb, best, material)}")
     elif lspec.scale == "auto" and angles:
         text = f"no standard scale up to {scales.SCALES[-1]} passes"
         free = best.scale_free()
@@ -254,7 +352,8 @@ def _failed(prb, spec, material, cands, best: _Judged | None, rounds, angles) ->
                 + "; the hinges do not fit: " + _remedies(prb, spec, material, cands, s, angles, best))
     if best.reached == "hinges" or best.drawn is None:
         best = cands.draw(best, lspec.arc_tolerance_um)  # the drawing shows the user what does not fit
-    return _finish(best, rounds, angles, lspec, ok=False, text=text)
+    return _finish(best, rounds, angles, lspec, ok=False, text=text,
+                   name="design-loop" if best.validation is not None else "scale")
 
 
 def _remedies(prb, spec, material, cands, s: float, angles: bool, best: _Judged) -> str:
@@ -291,3 +390,56 @@ def _remedies(prb, spec, material, cands, s: float, angles: bool, best: _Judged)
     else:
         out.append(f"the beam is already the process's thinnest line ({process.min_line_um:g} µm)")
     return "; ".join(out)
+
+
+DEAD_POINT_DEG = 20.0  # links at a moving joint this close to collinear: the device stretches its hinges there
+
+
+def collinearity_deg(prb: PrbLinkage) -> tuple[float, str]:
+    """How close the links at a joint come to lying in line over the motion (0: a dead point), and where."""
+    import numpy as np
+
+    worst, where = 90.0, ""
+    for j, joint in prb.joints.items():
+        la, lb = joint.links
+        if prb.links[la].ground or prb.links[lb].ground:
+            continue
+        for conf in prb.configurations + prb.motion:
+            J = np.asarray(conf[j])
+            vs = []
+            for link in (la, lb):
+                other = next((n for n in prb.nodes(link) if n != j and n in conf), None)
+                if other is not None:
+                    vs.append(np.asarray(conf[other]) - J)
+            if len(vs) == 2 and all(np.hypot(*v) > 0 for v in vs):
+                c = abs(float(vs[0] @ vs[1])) / (np.hypot(*vs[0]) * np.hypot(*vs[1]))
+                a = math.degrees(math.acos(min(1.0, c)))
+                if a < worst:
+                    worst, where = a, j
+    return worst, where
+
+
+def limit(prb: PrbLinkage, j: _Judged, material) -> str:
+    """What limits a validated candidate that misses its budget, in words: strain, a closing gap
+    (translational compliance), a dead point, or the hinges' compliance at large."""
+    v, failed = j.validation, {c.name for c in j.checks if not c.passed}
+    out = []
+    if "validation-converged" in failed:
+        out.append("the device stops following its linkage inside the range (a snap or a locked joint)")
+    if "validation-strain" in failed:
+        hv = max(v.hinges, key=lambda h: h.peak_strain)
+        out.append(f"strain: {hv.peak_strain:.3%} at joint {hv.joint} under the joint forces (limit "
+                   f"{material.strain_limit:.2%}), after re-sizing the beams")
+    if "validation-contact" in failed:
+        out.append("translational compliance: the hinges translate under the joint forces until a pin meets "
+                   "its socket" + (f" (joint {v.contact.joint})" if v.contact else ""))
+    if "validation-target" in failed:
+        a, where = collinearity_deg(prb)
+        if a < DEAD_POINT_DEG:
+            out.append(f"a dead point: the links at joint {where} come within {a:.1f}° of collinear in the motion, "
+                       "where the device stretches its hinges instead of following the linkage")
+        else:
+            out.append("translational compliance: the device departs from its linkage by "
+                       f"{getattr(v, 'function_error_deg_max', None) or 0:.3g}° as its hinges translate under the "
+                       "joint forces")
+    return "; ".join(out) or ", ".join(j.failed())

@@ -31,7 +31,7 @@ def run(spec: DesignSpec) -> Design:
         checks += out.checks
         design.update(scale=out.scale, hinges=out.hinges, design_loop=out.rounds,
                       motion_scaled=out.motion_note is not None, scale_note=out.motion_note)
-        if out.drawn is not None and out.drawn.fits:  # never draw overlapping shapes
+        if out.drawn is not None and out.passed:  # never draw overlapping shapes, nor a device that misses its budget
             design["layout"] = layout.to_layout(kin.prb.scaled(out.scale), out.drawn, spec.layout)
             design["layout"] = frame.complete(design["layout"], spec, spec.name)  # etch, die, text, marks
             checks.append(layout.validity(design["layout"]))

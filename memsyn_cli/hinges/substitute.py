@@ -86,20 +86,26 @@ def _features_within_process(process, hspec, lspec) -> None:
             raise InputError(f"{value:g} µm is below the process's {what} of {limit:g} µm", field)
 
 
-def size(prb: PrbLinkage, material: Material, process, hspec, lspec) -> dict[str, HingeSize]:
+def size(prb: PrbLinkage, material: Material, process, hspec, lspec,
+         strain_factor: dict[str, float] | None = None, gap_um: dict[str, float] | None = None) -> dict[str, HingeSize]:
+    """Each joint's hinge. From validating the drawn device, the design loop may ask for a joint's
+    beam to be sized for `strain_factor` times the pure-couple strain (the joint forces add axial
+    strain and bending, DESIGN.md §6) and for a wider clearance `gap_um` (its pin met its socket)."""
     _features_within_process(process, hspec, lspec)
-    g = hspec.gap_um or process.trench_um
+    g0 = hspec.gap_um or process.trench_um
     w = hspec.width_um or process.min_line_um
-    rp = max(g, 2 * w)
+    rp = max(g0, 2 * w)
     wp = lspec.link_width_um or max(2 * rp, 4 * w)
     alpha = math.radians(hspec.sweep_deg) / 2
     sizes = {}
     for j in prb.joints:
+        g = max(g0, (gap_um or {}).get(j, 0.0))
         req = required_rotation(prb, j, hspec.range_margin)
         R0 = 100.0
         eps0 = beammod.peak_strain(beammod.arc((0.0, 0.0), R0, -hspec.sweep_deg / 2, hspec.sweep_deg, w,
                                                process.depth_um, material), req)
-        r_strain = R0 * eps0 / material.strain_limit * (1 + 1e-9)  # a hair inside the limit, not on it
+        # bending strain at a given rotation scales as 1/R: a hair inside the limit, not on it
+        r_strain = R0 * eps0 * (strain_factor or {}).get(j, 1.0) / material.strain_limit * (1 + 1e-9)
         r_fit = (rp + g + rp + g + w / 2) / (1 - math.sin(alpha) / alpha)
         sz = HingeSize(j, req, hspec.radius_um or max(r_strain, r_fit), w, hspec.sweep_deg, g, rp, rp, wp)
         for _ in range(12):  # grow the arc while a larger one would make room (judged on the drawn geometry)
