@@ -159,7 +159,7 @@ class _Candidates:
 
 
 Validate = Callable[[float, list[Hinge]], Any]  # (drawn scale, hinges as placed) -> Validation (with .checks)
-MAX_RESIZE = 3  # rounds of re-sizing one candidate's hinges from its validation
+MAX_RESIZE = 4  # rounds of re-sizing one candidate's hinges from its validation
 
 
 def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate | None = None) -> Outcome:
@@ -286,8 +286,9 @@ def learn(learnt: _Learnt, j: _Judged, material) -> tuple[_Learnt, str]:
         if h is None:
             continue
         if "validation-strain" in failed and hv.peak_strain > material.strain_limit and h.peak_strain_at_required > 0:
-            f = hv.peak_strain / h.peak_strain_at_required * 1.02
-            if f > strain.get(hv.joint, 1.0):
+            old = strain.get(hv.joint, 1.0)  # still over: at least the remaining excess on top of what was learnt
+            f = max(hv.peak_strain / h.peak_strain_at_required, old * hv.peak_strain / material.strain_limit) * 1.02
+            if f > old:
                 strain[hv.joint] = f
                 what.append(f"beam {hv.joint} sized for {f:.2f}× the pure-couple strain")
         if "validation-contact" in failed and "validation-target" not in failed and hv.min_gap_um <= 0:

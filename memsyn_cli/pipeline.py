@@ -27,19 +27,19 @@ def run(spec: DesignSpec) -> Design:
     design = dict(name=spec.name, spec=spec.model_dump(mode="json"), topology=topology,
                   kinematics={"method": kin.method, **kin.report}, prb=kin.prb)
     if kin.prb is not None:
-        out = design_loop.design(kin.prb, spec, resolve(spec.material), angles=scale.angles_only(kin.method))
+        material = resolve(spec.material)
+        validate = None
+        if spec.validation.enabled:  # how the drawn device really moves (memsyn_cli.validation), inside the loop
+            from memsyn_cli.validation import validate as device
+
+            validate = lambda s, hinges: device(kin.prb, hinges, material, spec.process,  # noqa: E731
+                                                 design["kinematics"], spec, s)
+        out = design_loop.design(kin.prb, spec, material, angles=scale.angles_only(kin.method), validate=validate)
         checks += out.checks
-        design.update(scale=out.scale, hinges=out.hinges, design_loop=out.rounds,
+        design.update(scale=out.scale, hinges=out.hinges, design_loop=out.rounds, validation=out.validation,
                       motion_scaled=out.motion_note is not None, scale_note=out.motion_note)
         if out.drawn is not None and out.passed:  # never draw overlapping shapes, nor a device that misses its budget
             design["layout"] = layout.to_layout(kin.prb.scaled(out.scale), out.drawn, spec.layout)
             design["layout"] = frame.complete(design["layout"], spec, spec.name)  # etch, die, text, marks
             checks.append(layout.validity(design["layout"]))
-            if spec.validation.enabled:  # how the drawn device really moves (memsyn_cli.validation)
-                from memsyn_cli.validation import validate
-
-                v = validate(kin.prb, out.hinges, resolve(spec.material), spec.process, design["kinematics"], spec,
-                             out.scale)
-                design["validation"] = v
-                checks += v.checks
     return Design(**design, checks=checks)

@@ -16,8 +16,3 @@ synthesis:
     spacing: chebyshev
 layout:
   scale: auto
-# Kinetostatic validation (memsyn_cli.validation, torque-driven) of today's drawn device: the output misses the
-# target by up to 6.8° (budget 1°; near the dead point the device takes only 0.18× the PRB springs' torque) and
-# the joint L pin–socket gap closes at input −10.8°, inside the motion. Off until it is re-enabled by the design
-# loop (issue 10).
-validation: {enabled: false}

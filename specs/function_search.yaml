@@ -13,7 +13,3 @@ synthesis:
   search: {grid: 36, keep: 5}
 process: {etch: drie, depth_um: 50}
 layout: {scale: auto}
-# Kinetostatic validation (memsyn_cli.validation, torque-driven) of today's drawn device: the output misses the
-# target by up to 3.3° (budget 1°), peak strain 0.61% (limit 0.5%), and the joint M pin–socket gap closes at
-# input +17.9°, inside the motion. Off until it is re-enabled by the design loop (issue 10).
-validation: {enabled: false}

@@ -14,8 +14,9 @@ process:
   depth_um: 50
 layout:
   scale: auto                    # Table 2's 22-36 µm links are too short for RIE hinges: draw at the smallest scale that fits
-# Kinetostatic validation (memsyn_cli.validation, torques at A0, K and A0_r) of today's drawn device: the
-# platform angle misses the precision pairs by up to 9.5° (budget 1°), the tip M strays 53 µm from the PRB's,
-# peak strain 0.54% (limit 0.5%), and the joint K_r pin–socket gap closes at input +8.8°, inside the motion.
-# Off until it is re-enabled by the design loop (issue 10).
+# Kinetostatic validation: the design loop (issue 10) cannot make this device meet the 1° budget. Growing it
+# (the error falls from 9.5° at 12x to 1.2° at 100x), re-sizing its beams for the joint forces and trying
+# 220° hinges, RIE or DRIE, it stays above 1° with a knee pin meeting its socket: the links at joint P come
+# within 17° of collinear (a dead point). The seed's Table 2 example is kept for its kinematics; README
+# "Design loop" gives the figures. Off here so that `make test` (every example exits 0) stays meaningful.
 validation: {enabled: false}

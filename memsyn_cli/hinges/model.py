@@ -29,6 +29,9 @@ class Hinge(Strict):
     center_of_elastic_weights_um: Point  # computed from the beam as drawn
     offset_um: float  # |elastic centre - joint|
     rotational_stiffness_uNum_per_rad: float
+    # principal translational stiffnesses at the elastic centre (soft, stiff): how well the hinge keeps its
+    # centre when the joint carries a force (DESIGN.md §6); computed from the drawn beam
+    translational_stiffness_uN_per_um: tuple[float, float] | None = None
     required_range_deg: float  # +/- about the drawn configuration
     allowable_range_deg: float  # +/- at the strain limit
     peak_strain_at_required: float

@@ -25,6 +25,7 @@ from memsyn_cli.errors import InputError
 from memsyn_cli.hinges import geometry
 from memsyn_cli.hinges.model import ArcBeam, Hinge
 from memsyn_cli.mechanics import beam as beammod
+from memsyn_cli.mechanics import linear
 from memsyn_cli.mechanics.materials import Material
 from memsyn_cli.mechanics.report import joint_mechanics
 from memsyn_cli.prb import PrbLinkage
@@ -157,7 +158,9 @@ def _place(prb: PrbLinkage, sz: HingeSize, material: Material, process) -> Hinge
     O = np.asarray(arc.center_um) + (J - beammod.elastic_center(beam(arc.center_um)))
     arc = arc.model_copy(update={"center_um": (float(O[0]), float(O[1]))})
     jm = joint_mechanics(beam(O), sz.required_rad)
+    kt = linear.translational_stiffness(beam(O))
     return _hinge(prb, sz, arc, J, center_of_elastic_weights_um=jm.elastic_center_um,
+                  translational_stiffness_uN_per_um=(float(kt[0]), float(kt[1])),
                   offset_um=float(np.linalg.norm(np.asarray(jm.elastic_center_um) - J)),
                   rotational_stiffness_uNum_per_rad=jm.stiffness_uNum_per_rad,
                   allowable_range_deg=jm.allowable_rotation_deg, peak_strain_at_required=jm.peak_strain,

@@ -127,3 +127,26 @@ def antipole(ellipse: ElasticEllipse, through, direction) -> np.ndarray | None:
     if d == 0.0:
         return None
     return ellipse.center - ellipse.inertia @ n / d
+
+
+def translational_stiffness(beam: Beam, **terms) -> np.ndarray:
+    """Principal translational stiffnesses (soft, stiff) of the end section at the centre of elastic
+    weights, µN/µm: the inverse of the decoupled translational block of C_C. How well a hinge keeps its
+    centre under a joint force (DESIGN.md §6): a uniform semicircle's soft axis is its axis of symmetry,
+    compliance πR³/(2EI) in bending (plus the axial and shear terms)."""
+    lam = np.linalg.eigvalsh(compliance(beam, elastic_center(beam), **terms)[:2, :2])
+    return np.sort(1.0 / lam)
+
+
+def parallel(compliances: list[np.ndarray]) -> np.ndarray:
+    """Several beams joining the same two rigid bodies, each compliance taken at one common point P:
+    their stiffnesses add, C = (Σ C_i⁻¹)⁻¹."""
+    return np.linalg.inv(sum(np.linalg.inv(c) for c in compliances))
+
+
+def centre_of(C_P: np.ndarray, P) -> np.ndarray:
+    """Where a pure couple turns the end section about, from its compliance at P: the point where the
+    translation-rotation coupling vanishes (the centre of elastic weights of one beam; of beams in
+    parallel, the centroid of their centres weighted by their translational stiffnesses)."""
+    c = rotation_centre(P, C_P @ np.array([0.0, 0.0, 1.0]))
+    return np.asarray(P, float) if c is None else c
