@@ -102,6 +102,9 @@ def test_a_target_outside_the_budget_fails():
     from memsyn_cli.pipeline import run
 
     spec = spec_of("function_log10")
+    # the device drawn as before the design loop (issue 10): scale 3, semicircular hinges, held fixed
+    spec = spec.model_copy(update={"layout": spec.layout.model_copy(update={"scale": 3.0}),
+                                   "hinges": spec.hinges.model_copy(update={"sweep_deg": 180.0})})
     design = run(spec)
     v = design.validation
     c = {k.name: k for k in v.checks}
@@ -148,7 +151,9 @@ def test_guidance_example_passes_and_writes_its_picture(cli, tmp_path):
 
 def test_validate_command(cli, tmp_path):
     spec = tmp_path / "f.yaml"
-    text = (ROOT / "specs" / "fourbar_function.yaml").read_text().replace("validation: {enabled: false}", "")
+    # held at scale 1 with semicircular hinges, where the design loop (issue 10) cannot make it pass
+    text = (ROOT / "specs" / "fourbar_function.yaml").read_text().replace(
+        "layout: {scale: auto}", "hinges: {sweep_deg: 180}\nlayout: {scale: 1}")
     spec.write_text(text)
     code, out, _ = cli("synth", spec, "-o", tmp_path / "a", "--formats", "json")
     assert code == 1 and "FAILED validation-contact" in out
@@ -174,8 +179,7 @@ def test_validate_command(cli, tmp_path):
 
 def test_spec_force_needs_its_actuator(cli, tmp_path):
     spec = tmp_path / "s.yaml"
-    spec.write_text((ROOT / "specs" / "fourbar_function.yaml").read_text().replace(
-        "validation: {enabled: false}", "validation: {actuation: force}"))
+    spec.write_text((ROOT / "specs" / "fourbar_function.yaml").read_text() + "validation: {actuation: force}\n")
     code, _, err = cli("synth", spec, "-o", tmp_path / "o")
     assert code == 2 and "validation" in err and not (tmp_path / "o" / "fourbar-function").exists()
 

@@ -38,9 +38,9 @@ def run(path: Path, out: Path | None) -> int:
 
     try:
         design = load(path)
-        if design.prb is None or design.layout is None or not design.hinges:
-            raise InputError("the design has no drawn device (no PRB linkage, hinges or layout) to validate",
-                             "layout", str(path))
+        if design.prb is None or not design.hinges:  # a design that failed its budget keeps its hinges, not its mask
+            raise InputError("the design has no drawn device (no PRB linkage or hinges) to validate",
+                             "hinges", str(path))
         try:
             spec = DesignSpec.model_validate(design.spec)
         except ValidationError as exc:
