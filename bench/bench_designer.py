@@ -88,7 +88,31 @@ def _platform():
     return _state["platform"]
 
 
-def _report_gif():
+def _pictures_written():
+    """synth's order: the pictures are written first, into the folder the report then reads."""
+    import tempfile
+    from pathlib import Path
+
+    from memsyn_cli.export import finite_plot, preview
+
+    d = _platform()
+    if "folder" not in _state:
+        _state["folder"] = Path(tempfile.mkdtemp(prefix="bench-designer-"))
+        preview.draw(d, _state["folder"] / "preview.png")
+        finite_plot.function_figure(d, _state["folder"] / "function.png")
+
+
+def _report_gif_synth():
+    from memsyn_cli.export import motion, report
+
+    d, folder = _platform(), _state["folder"]
+    motion.write(d, folder / "motion.gif")
+    report.write(d, folder / "report.html")
+    return (folder / "report.html").stat().st_size, (folder / "motion.gif").stat().st_size
+
+
+def _report_gif_export():
+    """`memsyn export --report` on a design.json alone: the pictures are drawn for the report."""
     from memsyn_cli.export import motion, report
 
     d = _platform()
@@ -104,6 +128,8 @@ CASES = [
     Case("designer: crank-angle scan, 360 positions", _scan, target_s=0.5, repeat=3, peer=_scan_scalar,
          peer_name="exact per-position analysis", note=lambda r: f"{sum(bool(x['burmester_points']) for x in r)} "
                                                                   "positions with real points"),
-    Case("designer: platform report.html + motion.gif", _report_gif, target_s=3.0, repeat=2, setup=_platform,
-         note=lambda r: f"html {r[0] / 1e3:.0f} kB, gif {r[1] / 1e3:.0f} kB"),
+    Case("designer: platform report.html + motion.gif (synth: pictures written)", _report_gif_synth, target_s=3.0,
+         repeat=3, setup=_pictures_written, note=lambda r: f"html {r[0] / 1e3:.0f} kB, gif {r[1] / 1e3:.0f} kB"),
+    Case("designer: platform report.html + motion.gif (export --report: pictures drawn)", _report_gif_export,
+         target_s=3.0, repeat=2, setup=_platform, note=lambda r: f"html {r[0] / 1e3:.0f} kB, gif {r[1] / 1e3:.0f} kB"),
 ]

@@ -20,6 +20,9 @@ class PrbLink(Strict):
     ground: bool = False
     virtual: bool = False  # a link of an embedded synthesis model, not a body of its own (seed Fig. 4a's d)
     points: list[str] = Field(default_factory=list)  # named points it carries
+    # the rigid arm to a point when it must not run straight (it would cross a link's swept area): waypoints
+    # from the link's joints to the point, fixed frame at the reference configuration
+    routes_um: dict[str, list[Point]] = Field(default_factory=dict)
 
 
 class PrbJoint(Strict):
@@ -43,7 +46,9 @@ class PrbLinkage(Strict):
     def scaled(self, s: float) -> "PrbLinkage":
         sc = lambda p: (p[0] * s, p[1] * s)  # noqa: E731
         return PrbLinkage(
-            links={k: v.model_copy(update={"length_um": v.length_um * s}) for k, v in self.links.items()},
+            links={k: v.model_copy(update={"length_um": v.length_um * s,
+                                           "routes_um": {p: [sc(w) for w in ws] for p, ws in v.routes_um.items()}})
+                   for k, v in self.links.items()},
             joints={k: v.model_copy(update={"xy_um": sc(v.xy_um)}) for k, v in self.joints.items()},
             points_um={k: sc(v) for k, v in self.points_um.items()},
             configurations=[{k: sc(v) for k, v in c.items()} for c in self.configurations],

@@ -214,3 +214,25 @@ def test_free_crank_angle_scan_matches_an_independent_scan():
     # the choice: the largest transmission angle among the positions with real points whose range closes
     ok = [p for p in scan["with_real_points"] if p["range_closes"]]
     assert r.report["crank_angle_deg"] == max(ok, key=lambda p: p["transmission_deg"])["crank_angle_deg"]
+
+
+def test_coupler_arm_goes_around_the_output_link(monkeypatch):
+    """B beyond E (seed Table 3's four-bar at crank 40°, the Burmester point near (361, 341) µm): the straight
+    rigid arm to B runs over the output link during the motion; the bent arm keeps clear of it."""
+    import yaml
+
+    from memsyn_cli.kinematics import burmester_infinitesimal as bi
+    from memsyn_cli.pipeline import run
+
+    spec = yaml.safe_load((ROOT / "specs" / "arc_generator.yaml").read_text())
+    spec["name"] = "beyond-e"
+    spec["synthesis"].update(crank_angle_deg=40, select={"near_um": [361, 341]})
+    d = run(DesignSpec.model_validate(spec))
+    arm = d.kinematics["coupler_arm"]
+    assert not arm["straight_clear"] and arm["waypoints_um"]
+    assert d.prb.links["coupler"].routes_um["B"]
+    bent = {c.name: c.passed for c in d.checks}
+    assert bent["motion-interference"] and bent["trench-clearance"]
+    monkeypatch.setattr(bi, "coupler_arm", lambda prb: {"straight_clear": False, "waypoints_um": [], "why": "forced"})
+    straight = {c.name: c.passed for c in run(DesignSpec.model_validate(spec)).checks}
+    assert not straight["motion-interference"]

@@ -17,8 +17,9 @@ from memsyn_cli.export.figure import COLOURS, box_of, figure, grow, message, sav
 PREVIEW_VERTICES = 200_000  # per kind of part; beyond, outlines are thinned (the masks keep every vertex)
 
 
-def _prb_segments(prb, conf) -> tuple[list, list]:
-    """(solid segments, dotted segments of virtual links) of the PRB linkage at a configuration."""
+def _prb_segments(prb, conf, routes: bool = False) -> tuple[list, list]:
+    """(solid segments, dotted segments of virtual links) of the PRB linkage at a configuration; with routes
+    (the reference configuration), an arm bent around a swept area follows its waypoints."""
     solid, dotted = [], []
     for link in prb.links.values():
         nodes = link.joints + link.points
@@ -28,7 +29,10 @@ def _prb_segments(prb, conf) -> tuple[list, list]:
         nj = len(link.joints)
         if len(pts) > 2:
             hub = pts[:nj].mean(0) if nj > 1 else pts[0]
-            segs = [(pts[i], pts[i + 1]) for i in range(nj - 1)] + [(hub, p) for p in pts[nj:]]
+            segs = [(pts[i], pts[i + 1]) for i in range(nj - 1)]
+            for name, p in zip(link.points, pts[nj:]):
+                way = [hub, *(np.asarray(w, float) for w in (link.routes_um.get(name, []) if routes else [])), p]
+                segs += list(zip(way[:-1], way[1:]))
         else:
             segs = [(pts[0], pts[1])]
         (dotted if link.virtual else solid).extend(segs)
@@ -192,7 +196,7 @@ def _panel(ax, design, prb, groups, box, outlines, arcs, marks, closeup: bool) -
                                              label="PRB linkage, other configurations"), autolim=False)
         ref = prb.configurations[prb.reference] if prb.configurations else {
             **{j: v.xy_um for j, v in prb.joints.items()}, **prb.points_um}
-        solid, dotted = (clip(s) for s in _prb_segments(prb, ref))
+        solid, dotted = (clip(s) for s in _prb_segments(prb, ref, routes=True))
         if solid:
             ax.add_collection(LineCollection(solid, colors=COLOURS["prb"], linewidths=1.6, zorder=3,
                                              label="PRB linkage (drawn configuration)"), autolim=False)

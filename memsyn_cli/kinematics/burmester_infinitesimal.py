@@ -271,6 +271,11 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
     configs = [conf_at(ph) for ph in phi0 + rng * np.array([-1.0, -0.5, 0.0, 0.5, 1.0])]
     motion = [conf_at(ph) for ph in phi0 + rng * np.linspace(-1.0, 1.0, 25)]  # for ranges and collisions
     prb = fourbar_prb(configs, reference=2, point="B", motion=motion)
+    arm = coupler_arm(prb)
+    report["coupler_arm"] = arm
+    if arm["waypoints_um"]:
+        link = prb.links["coupler"].model_copy(update={"routes_um": {"B": [tuple(w) for w in arm["waypoints_um"]]}})
+        prb = prb.model_copy(update={"links": {**prb.links, "coupler": link}})
 
     pin_err = max(abs(an.pins[0].centre - 0j) if an.pins[0].centre is not None else math.inf,
                   abs(an.pins[1].centre - fb.ground) if an.pins[1].centre is not None else math.inf)
@@ -329,3 +334,69 @@ def _scanned(fb: Fourbar, synthesis) -> tuple[list[float], dict]:
                               "range_closes": id(r) in closing,
                               "burmester_points": [{"xy_um": [rd(v) for v in p["xy_um"]], "radius_um": rd(p["radius_um"])}
                                                    for p in r["burmester_points"]]} for r in real]}
+
+
+ARM_MARGIN = 0.4  # clearance of the arm from the output link's swept area, × the coupler length (hinge + pads)
+
+
+def _sweep(prb, margin: float):
+    """The output link's swept area relative to the coupler (coupler frame: origin L, +u towards E): the sector
+    about E of radius |EM| over every relative angle of the motion, grown by the margin."""
+    import shapely
+    from shapely.geometry import Polygon
+
+    confs = prb.motion or prb.configurations
+    rel = []
+    for c in confs:
+        L, E, M = (complex(*c[k]) for k in "LEM")
+        rel.append(np.angle(M - E) - np.angle(E - L))
+    rel = np.unwrap(rel)
+    ref = prb.configurations[prb.reference]
+    L, E = complex(*ref["L"]), complex(*ref["E"])
+    Eu = abs(E - L)
+    c_len = abs(complex(*ref["M"]) - E)
+    th = np.linspace(rel.min(), rel.max(), 48)
+    pts = [(Eu, 0.0)] + [(Eu + c_len * math.cos(t), c_len * math.sin(t)) for t in th]
+    return shapely.make_valid(Polygon(pts)).buffer(margin), L, E
+
+
+def coupler_arm(prb) -> dict:
+    """The rigid arm from the coupler to B: straight when it keeps clear of the output link's swept area,
+    else bent through one or two waypoints outside it (the shortest found on a ring about E).
+    Waypoints in the fixed frame at the reference configuration (kinematics.coupler_arm, prb routes_um)."""
+    from shapely.geometry import LineString
+
+    ref = prb.configurations[prb.reference]
+    b = prb.links["coupler"].length_um
+    margin = ARM_MARGIN * b
+    area, L, E = _sweep(prb, margin)
+    to_uv = lambda z: coupler_uv(L, E, z)  # noqa: E731
+    hub, B = to_uv(0.5 * (L + E)), to_uv(complex(*ref["B"]))
+    clear = lambda pts: not LineString([(z.real, z.imag) for z in pts]).intersects(area)  # noqa: E731
+    out = {"straight_clear": bool(clear([hub, B])), "margin_um": margin, "waypoints_um": [],
+           "why": "the straight arm from the coupler to B keeps clear of the output link's swept area"}
+    if out["straight_clear"] or area.contains(LineString([(B.real, B.imag), (B.real + 1e-9, B.imag)])):
+        if not out["straight_clear"]:
+            out["why"] = "B lies inside the output link's swept area: no arm can reach it clear of the output link"
+        return out
+    Ec = complex(abs(E - L), 0.0)
+    r0 = abs(complex(*ref["M"]) - complex(*ref["E"])) + 2 * margin
+    ring = [Ec + rho * np.exp(1j * t) for rho in (r0, 1.35 * r0) for t in np.linspace(0, 2 * np.pi, 48, endpoint=False)]
+    ring = [w for w in ring if clear([w, w + 1e-9])]
+    length = lambda pts: sum(abs(q - p) for p, q in zip(pts, pts[1:]))  # noqa: E731
+    best = None
+    for w in ring:
+        if (best is None or length([hub, w, B]) < length(best)) and clear([hub, w, B]):
+            best = [hub, w, B]
+    if best is None:
+        for w1 in ring[::2]:
+            for w2 in ring[::2]:
+                if (best is None or length([hub, w1, w2, B]) < length(best)) and clear([hub, w1, w2, B]):
+                    best = [hub, w1, w2, B]
+    if best is None:
+        out["why"] = "the straight arm crosses the output link's swept area and no route around it was found"
+        return out
+    out["waypoints_um"] = [[float(v) for v in _xy(from_coupler_uv(L, E, w))] for w in best[1:-1]]
+    out["why"] = ("the straight arm would cross the output link's swept area over the motion: bent around it "
+                  f"through {len(best) - 2} waypoint(s), {margin:.3g} µm clear")
+    return out

@@ -74,7 +74,8 @@ def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_li
         extra = _bars(attach, wp, tol)
         if pts and attach:
             hub = np.mean(attach, axis=0)
-            extra += [LineString([hub, p]).buffer(wp / 2, quad_segs=8) for p in pts]
+            extra += [LineString([hub, *link.routes_um.get(n, []), p]).buffer(wp / 2, quad_segs=8)
+                      for n, p in zip(link.points, pts)]  # a route: the arm bent around a swept area
         raw = shapely.union_all(own + extra)
         body = shapely.make_valid(raw.difference(keep_off).union(shapely.union_all(own)) if extra else raw)
         if geometry.pieces(body) != 1:
