@@ -26,8 +26,8 @@ class HingeDesignSpec(Strict):
 
 
 class LayerSpec(Strict):
-    layer: StrictInt = Field(ge=0, le=65535)
-    datatype: StrictInt = Field(0, ge=0, le=65535)
+    layer: StrictInt = Field(ge=0, le=65535)  # GDS layer number
+    datatype: StrictInt = Field(0, ge=0, le=65535)  # GDS datatype
 
 
 def _default_layers() -> dict[str, LayerSpec]:
@@ -51,7 +51,7 @@ class LayoutSpec(Strict):
     scale: Annotated[Positive, Field(ge=1e-3, le=1e4)] | Literal["auto"] = 1.0  # geometric scale of the drawn device vs the PRB linkage
     link_width_um: Positive | None = Field(None, le=1e4)  # default: sized from the hinges
     arc_tolerance_um: Positive = Field(0.01, ge=1e-3, le=10.0)  # max chord deviation when arcs become polygons (>= the 1 nm grid)
-    layers: dict[str, LayerSpec] = Field(default_factory=_default_layers)
+    layers: dict[str, LayerSpec] = Field(default_factory=_default_layers)  # name -> GDS layer; needs device, anchor, marker
     die: DieSpec = DieSpec()
 
     @model_validator(mode="after")
@@ -69,11 +69,11 @@ class LayoutSpec(Strict):
 
 
 class DesignSpec(Strict):
-    name: Name
-    mechanism: Mechanism
-    synthesis: Synthesis
-    material: str | MaterialSpec = "silicon"
-    process: ProcessSpec = ProcessSpec()
-    hinges: HingeDesignSpec = HingeDesignSpec()
-    layout: LayoutSpec = LayoutSpec()
+    name: Name  # output folder name: letters, digits, . _ - only
+    mechanism: Mechanism  # the PRB topology: fourbar, parallel-platform-3dof or chain
+    synthesis: Synthesis  # the synthesis method (`method:`) and its data
+    material: str | MaterialSpec = "silicon"  # a preset name (silicon, si100) or the constants
+    process: ProcessSpec = ProcessSpec()  # the etch: its depth and minimum trench and line
+    hinges: HingeDesignSpec = HingeDesignSpec()  # how joints become curved-beam hinges (all optional)
+    layout: LayoutSpec = LayoutSpec()  # scale, link width, arc tolerance and the layer map
     validation: ValidationSpec = ValidationSpec()  # kinetostatic validation of the drawn device

@@ -29,12 +29,12 @@ def _distinct(points: list) -> list:
 class ArcBeamSpec(Strict):
     """Circular arc about center_um from start_deg (clamped end) to start_deg + sweep_deg (free end)."""
 
-    shape: Literal["arc"]
-    center_um: Vec2 = (0.0, 0.0)
-    radius_um: Length
-    start_deg: Finite = -90.0
+    shape: Literal["arc"]  # a circular-arc beam
+    center_um: Vec2 = (0.0, 0.0)  # arc centre
+    radius_um: Length  # arc radius of the centreline
+    start_deg: Finite = -90.0  # angle of the beam's start end about the centre
     sweep_deg: Finite = Field(180.0, ge=-360.0, le=360.0)  # > 0: counter-clockwise
-    width_um: WidthUm
+    width_um: WidthUm  # beam width (in-plane)
 
     @field_validator("sweep_deg")
     @classmethod
@@ -55,10 +55,10 @@ class ArcBeamSpec(Strict):
 class StraightBeamSpec(Strict):
     """Straight segment from start_um (clamped) to end_um (free)."""
 
-    shape: Literal["straight"]
-    start_um: Vec2 = (0.0, 0.0)
-    end_um: Vec2
-    width_um: WidthUm
+    shape: Literal["straight"]  # a straight beam
+    start_um: Vec2 = (0.0, 0.0)  # start end of the centreline
+    end_um: Vec2  # other end of the centreline
+    width_um: WidthUm  # beam width (in-plane)
 
     @model_validator(mode="after")
     def _length(self):
@@ -69,9 +69,9 @@ class StraightBeamSpec(Strict):
 class PolylineBeamSpec(Strict):
     """Straight segments through points_um, clamped at the first point."""
 
-    shape: Literal["polyline"]
-    points_um: list[Vec2] = Field(min_length=2, max_length=10000)
-    width_um: WidthUm
+    shape: Literal["polyline"]  # a polyline centreline
+    points_um: list[Vec2] = Field(min_length=2, max_length=10000)  # centreline vertices
+    width_um: WidthUm  # beam width (in-plane)
 
     _check = field_validator("points_um")(_distinct)
 
@@ -79,9 +79,9 @@ class PolylineBeamSpec(Strict):
 class SplineBeamSpec(Strict):
     """Natural cubic spline (C2) through points_um, clamped at the first point."""
 
-    shape: Literal["spline"]
-    points_um: list[Vec2] = Field(min_length=3, max_length=10000)
-    width_um: WidthUm
+    shape: Literal["spline"]  # a cubic-spline centreline through the points
+    points_um: list[Vec2] = Field(min_length=3, max_length=10000)  # points the centreline passes through
+    width_um: WidthUm  # beam width (in-plane)
 
     _check = field_validator("points_um")(_distinct)
 
@@ -93,8 +93,8 @@ BeamShape = Annotated[Union[ArcBeamSpec, StraightBeamSpec, PolylineBeamSpec, Spl
 class MomentLadder(Strict):
     """End couples M_k = k·max/steps, k = 1..steps (the seed iterates 20 times). µN·µm; > 0 turns CCW."""
 
-    max: Finite
-    steps: StrictInt = Field(20, ge=1, le=1000)
+    max: Finite  # largest end couple of the ladder [µN·µm]
+    steps: StrictInt = Field(20, ge=1, le=1000)  # steps of the ladder
 
     @field_validator("max")
     @classmethod
@@ -105,7 +105,7 @@ class MomentLadder(Strict):
 
 
 class AnalysisSpec(Strict):
-    moments_uNum: MomentLadder
+    moments_uNum: MomentLadder  # the ladder of end couples (seed Fig. 2)
     force_uN: Vec2 = (0.0, 0.0)  # end force at the last step (dead load at L), grows with the ladder
     axial: StrictBool = True  # N/EA term of seed Eqs. (2)-(3)
     shear: StrictBool = True  # χT/GA term of seed Eqs. (2)-(3)
@@ -115,9 +115,9 @@ class AnalysisSpec(Strict):
 
 
 class HingeSpec(Strict):
-    name: Name
-    material: str | MaterialSpec = "silicon"
-    process: ProcessSpec = ProcessSpec()
-    beam: BeamShape
+    name: Name  # output name: letters, digits, . _ - only
+    material: str | MaterialSpec = "silicon"  # a preset name (silicon, si100) or the constants
+    process: ProcessSpec = ProcessSpec()  # the etch (checks the beam against its minimum line)
+    beam: BeamShape  # the beam: arc, straight, polyline or spline
     shear_factor: Positive = 1.2  # χ of seed Eqs. (2)-(3); 1.2 for a rectangular section
-    analysis: AnalysisSpec
+    analysis: AnalysisSpec  # what to compute: the couple ladder, forces, terms, discretisation

@@ -12,20 +12,20 @@ from memsyn_cli.spec.base import Finite, Positive, Strict
 class MaterialSpec(Strict):
     """A material given by its constants (E and G in GPa, as specs carry them)."""
 
-    E_GPa: Positive = Field(169.0, ge=1e-3)
-    nu: Finite = Field(0.22, ge=0.0, lt=0.5)
+    E_GPa: Positive = Field(169.0, ge=1e-3)  # Young's modulus
+    nu: Finite = Field(0.22, ge=0.0, lt=0.5)  # Poisson's ratio
     G_GPa: Positive | None = Field(None, ge=1e-3)  # default: E / (2 (1 + nu))
-    strain_limit: Positive = Field(0.005, ge=1e-6, lt=0.05)
+    strain_limit: Positive = Field(0.005, ge=1e-6, lt=0.05)  # largest allowed bending strain (0.005 = 0.5 %)
     strain_limit_source: str = "design allowable 0.5 % (≈0.85 GPa), conservative against DRIE Si strengths of 1.2–4.6 GPa (Chen, Ayón, Spearing, MRS 1998)"
-    crystal: Literal["isotropic", "si100"] = "isotropic"
+    crystal: Literal["isotropic", "si100"] = "isotropic"  # isotropic, or (100) silicon (E by direction)
     flat_deg: Finite = 0.0  # in-plane angle of the wafer flat (a <110> direction) from the layout's +x
 
 
 class ProcessSpec(Strict):
     """Etch process. The minimum trench is depth / aspect ratio (DESIGN.md §5)."""
 
-    etch: Literal["rie", "drie", "soi"] = "rie"
-    depth_um: Positive = Field(50.0, ge=1e-3, le=1e4)
+    etch: Literal["rie", "drie", "soi"] = "rie"  # rie, drie or soi: sets the default aspect ratio
+    depth_um: Positive = Field(50.0, ge=1e-3, le=1e4)  # etch depth (the device thickness)
     aspect_ratio: Positive | None = Field(None, ge=0.1, le=1000.0)  # default: rie 5, drie 10, soi 10
     min_trench_um: Positive | None = Field(None, ge=1e-3, le=1e4)  # default: depth / aspect ratio
     min_line_um: Positive = Field(3.0, ge=1e-3, le=1e4)  # narrowest silicon line (beam) the lithography and etch keep

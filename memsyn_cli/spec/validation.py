@@ -21,12 +21,12 @@ class ForceActuator(Strict):
 class ValidationSpec(Strict):
     """Kinetostatic validation of the drawn device (co-rotational beams, rigid links, anchored ground)."""
 
-    enabled: StrictBool = True
+    enabled: StrictBool = True  # run the kinetostatic validation of the drawn device
     # torque: a pure input torque, the input link's pivot free to move as its hinge allows (default);
     # rotation: the input rotation prescribed about the PRB pivot (adds a pivot reaction the device lacks);
     # force: a linear actuator force at `force.point` of `force.link` along `force.direction_deg`
-    actuation: Literal["torque", "rotation", "force"] = "torque"
-    force: ForceActuator | None = None
+    actuation: Literal["torque", "rotation", "force"] = "torque"  # torque (default), rotation, or force (see force)
+    force: ForceActuator | None = None  # the linear actuator, with actuation: force
     steps: StrictInt = Field(40, ge=4, le=2000)  # load steps over the whole range
     range_margin: Positive | None = Field(None, ge=1.0, le=10.0)  # × the motion's input range; default hinges.range_margin
     elements_per_beam: StrictInt = Field(16, ge=16, le=512)  # co-rotational elements of each hinge beam

@@ -8,19 +8,19 @@ from memsyn_cli.spec.base import Finite, Positive, Strict, Vec2
 
 
 class Pose(Strict):
-    x_um: Finite
-    y_um: Finite
-    angle_deg: Finite
+    x_um: Finite  # position of the body frame's origin, x
+    y_um: Finite  # position of the body frame's origin, y
+    angle_deg: Finite  # body angle, counter-clockwise from +x
 
 
 class BurmesterFiniteSpec(Strict):
     """Rigid-body guidance through 2-5 coupler poses (docs/finite-synthesis.md)."""
 
-    method: Literal["burmester-finite"]
-    poses: list[Pose] = Field(min_length=2, max_length=5)
+    method: Literal["burmester-finite"]  # rigid-body guidance by displacement matrices
+    poses: list[Pose] = Field(min_length=2, max_length=5)  # 2 to 5 poses of the guided body
     # free choices for 2-4 poses: moving pivots (circle points, fixed frame, body at pose 1)
     # or fixed pivots (centre points); 5 poses need none
-    circle_points_um: list[Vec2] | None = Field(None, min_length=1, max_length=6)
-    center_points_um: list[Vec2] | None = Field(None, min_length=1, max_length=6)
+    circle_points_um: list[Vec2] | None = Field(None, min_length=1, max_length=6)  # moving pivots, body at pose 1
+    center_points_um: list[Vec2] | None = Field(None, min_length=1, max_length=6)  # fixed pivots (4 poses: snapped)
     min_transmission_deg: Positive = Field(30.0, le=90.0)  # candidates below it are ranked down
     max_joint_rotation_deg: Positive | None = None  # optional cap on every joint's rotation over the motion

@@ -12,10 +12,10 @@ from memsyn_cli.spec.base import Finite, Positive, Strict, Vec2
 class FourbarDims(Strict):
     """Link lengths in µm: crank DL, coupler LE, rocker EM, frame DM."""
 
-    crank: Positive
-    coupler: Positive
-    rocker: Positive
-    frame: Positive
+    crank: Positive  # crank DL
+    coupler: Positive  # coupler LE
+    rocker: Positive  # rocker EM
+    frame: Positive  # frame DM
 
 
 class SelectSpec(Strict):
@@ -32,15 +32,15 @@ class SelectSpec(Strict):
 
 
 class BurmesterInfinitesimalSpec(Strict):
-    method: Literal["burmester-infinitesimal"]
-    fourbar_um: FourbarDims
+    method: Literal["burmester-infinitesimal"]  # path generation near one crank position (seed §4.2)
+    fourbar_um: FourbarDims  # the four-bar's link lengths
     crank_angle_deg: Finite | tuple[Finite, Finite] | None = Field(
         None, description="crank position (deg) where the path is approximated; [lo, hi] or omitted: memsyn scans "
         "that interval (or a full turn) and takes the position with real Burmester points and the best "
         "transmission angle")
     scan_step_deg: Positive = Field(1.0, le=30.0, description="step of the crank-angle scan (deg)")
     assembly: Literal["open", "crossed"] = "open"  # open: E left of the directed line L -> M
-    select: SelectSpec | None = None
+    select: SelectSpec | None = None  # which Burmester point becomes B (default: nearest the coupler's midpoint)
     crank_range_deg: Positive = Field(10.0, le=90.0)  # ± crank rotation the device must make (hinge ranges, B's arc)
     arc_tolerance_um: Positive | None = None  # if given: a check that B stays this close to its circle over the range
 

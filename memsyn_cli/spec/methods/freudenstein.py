@@ -68,7 +68,7 @@ class SearchSpec(Strict):
 
 
 class FreudensteinSpec(Strict):
-    method: Literal["freudenstein"]
+    method: Literal["freudenstein"]  # function generation by Freudenstein's equation
     precision_pairs_deg: list[tuple[Finite, Finite]] | None = Field(
         None, min_length=3, description="(φ_i, ψ_i) precision pairs (deg): 3 exact, more least squares")
     function: FunctionSpec | None = Field(None, description="a function ψ = f(φ) to generate (instead of pairs)")

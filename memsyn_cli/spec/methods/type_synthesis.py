@@ -13,7 +13,7 @@ class TypeSynthesisSpec(Strict):
     The spec's `mechanism` is carried along; any kind is accepted (docs/type-synthesis.md).
     """
 
-    method: Literal["type-synthesis"]
+    method: Literal["type-synthesis"]  # number and type synthesis: the atlas of planar chains
     dof: StrictInt = Field(ge=1, le=6)  # mobility F of the chains (Grübler-Kutzbach)
     links: StrictInt = Field(ge=4, le=12)  # links n, ground included; 3(n-1) - F must be even (14 takes minutes)
     include_fractionated: StrictBool = False  # also list chains that fall apart at one link (F >= 2 only)
