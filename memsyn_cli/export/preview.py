@@ -238,19 +238,19 @@ def _panel(ax, design, prb, groups, box, outlines, arcs, marks, closeup: bool) -
     ax.set_xlabel("x (µm)")
     ax.set_ylabel("y (µm)")
     ax.grid(True, lw=0.3, alpha=0.5)
-    ax.legend(fontsize=6.5, loc="upper right", framealpha=0.85)
+    ax.legend(fontsize=6.5, loc="upper center", bbox_to_anchor=(0.5, -0.13), ncol=2, framealpha=0.9)  # off the device
 
 
 def draw(design, path: Path | None = None):
     zoom = max(design.hinges, key=lambda h: h.required_range_deg, default=None)
     failed = [c for c in design.checks if not c.passed]
     if zoom is not None:
-        fig = figure(figsize=(12, 6.6), dpi=110)
+        fig = figure(figsize=(12, 7.6), dpi=110)
         ax, az = fig.subplots(1, 2, gridspec_kw={"width_ratios": [1.6, 1]})
     else:
-        fig = figure(figsize=(8, 7.6), dpi=110)
+        fig = figure(figsize=(8, 8.6), dpi=110)
         ax, az = fig.subplots(), None
-    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.2 if failed else 0.1, top=0.9, wspace=0.18)
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.33 if failed else 0.24, top=0.93, wspace=0.18)
     prb = design.prb.scaled(design.scale) if design.prb is not None else None
     groups = _device_groups(design, prb)
     outlines = _moved_outlines(design, prb) if (design.layout is not None and prb and prb.configurations) else []
