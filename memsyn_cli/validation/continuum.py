@@ -121,22 +121,28 @@ def _rigid_T(b: Beam, clamp: np.ndarray, rigid: np.ndarray, P):
     return coo_matrix((vals, (rows, cols)), shape=(b.ndofs, nf + 3)).tocsr(), nf
 
 
-def hinge_linear(center, R, w, a0_deg, sweep_deg, E, nu, depth, across=4, along=None) -> LinearHinge:
-    """One arc beam clamped at its start face, loaded on its rigid end face (linear elasticity)."""
+def _hinge_of(K, T, nf: int, P, ndofs: int) -> "LinearHinge":
+    """The hinge's end compliance at P (unit end loads on the rigid end's three DOFs, symmetrised) and its
+    rotation centre Q: where an end couple turns the end about."""
     from scipy.sparse.linalg import splu
 
-    a0, sw = math.radians(a0_deg), math.radians(sweep_deg)
-    b = beam(center, R, w, a0, sw, E, nu, depth, across, along)
-    P = (center[0] + R * math.cos(a0 + sw), center[1] + R * math.sin(a0 + sw))
-    T, nf = _rigid_T(b, b.start_dofs, b.end_dofs, P)
-    Kr = (T.T @ b.K @ T).tocsc()
+    Kr = (T.T @ K @ T).tocsc()
     rhs = np.zeros((nf + 3, 3))
     rhs[nf:, :] = np.eye(3)
     C = splu(Kr).solve(rhs)[nf:, :]
     C = 0.5 * (C + C.T)
     cm = C[2, 2]
     Q = (P[0] - C[2, 1] / cm, P[1] + C[2, 0] / cm)
-    return LinearHinge(1.0 / cm, (float(Q[0]), float(Q[1])), C, b.ndofs)
+    return LinearHinge(1.0 / cm, (float(Q[0]), float(Q[1])), C, ndofs)
+
+
+def hinge_linear(center, R, w, a0_deg, sweep_deg, E, nu, depth, across=4, along=None) -> LinearHinge:
+    """One arc beam clamped at its start face, loaded on its rigid end face (linear elasticity)."""
+    a0, sw = math.radians(a0_deg), math.radians(sweep_deg)
+    b = beam(center, R, w, a0, sw, E, nu, depth, across, along)
+    P = (center[0] + R * math.cos(a0 + sw), center[1] + R * math.sin(a0 + sw))
+    T, nf = _rigid_T(b, b.start_dofs, b.end_dofs, P)
+    return _hinge_of(b.K, T, nf, P, b.ndofs)
 
 
 def _merge(parts):
@@ -171,8 +177,6 @@ def hinge_as_drawn(h, E: float, nu: float, depth: float, across: int = 3) -> tup
     """One hinge as memsyn draws it (memsyn_cli.hinges.geometry): the arc beam and both of its pads,
     the pads' material elastic too (roots and all). The pin-side pad is clamped at its far end, the
     socket-side pad's far end is rigid and loaded: stiffness and centre of elastic weights as drawn."""
-    from scipy.sparse.linalg import splu
-
     sk = _skfem()
     from skfem.models.elasticity import linear_elasticity
 
@@ -217,14 +221,7 @@ def hinge_as_drawn(h, E: float, nu: float, depth: float, across: int = 3) -> tup
     P = pads[1][0] + plen * pads[1][1]
     bm = Beam(basis, K, lam, mu, depth, clamp, rigid, basis.doflocs, basis.N)
     T, nf = _rigid_T(bm, clamp, rigid, P)
-    Kr = (T.T @ K @ T).tocsc()
-    rhs = np.zeros((nf + 3, 3))
-    rhs[nf:, :] = np.eye(3)
-    C = splu(Kr).solve(rhs)[nf:, :]
-    C = 0.5 * (C + C.T)
-    cm = C[2, 2]
-    Q = (P[0] - C[2, 1] / cm, P[1] + C[2, 0] / cm)
-    return LinearHinge(1.0 / cm, (float(Q[0]), float(Q[1])), C, basis.N), {"mesh": mesh}
+    return _hinge_of(K, T, nf, P, basis.N), {"mesh": mesh}
 
 
 # ----------------------------------------------------------------------------- geometrically nonlinear
