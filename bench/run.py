@@ -34,6 +34,7 @@ class Case:
     note: Callable[[object], str] | None = None  # a short remark from the run's result
     setup: Callable[[], None] | None = None
     extra: dict = field(default_factory=dict)
+    once: bool = False  # a long measurement of subprocesses: no warm-up run, no separate tracemalloc run
 
 
 def _best(fn: Callable[[], object], repeat: int) -> tuple[float, object]:
@@ -71,9 +72,10 @@ def main(argv: list[str]) -> int:
             try:
                 if case.setup:
                     case.setup()
-                case.run()  # warm-up: imports, caches
+                if not case.once:
+                    case.run()  # warm-up: imports, caches
                 t, result = _best(case.run, case.repeat)
-                mem = _peak(case.run)
+                mem = float("nan") if case.once else _peak(case.run)
             except Exception as exc:  # a broken case is reported, the others still run
                 rows.append((case.name, "ERROR", "", "", "", "", f"{type(exc).__name__}: {exc}"[:80]))
                 continue

@@ -1,3 +1,3 @@
-from memsyn_cli.cli import main
+from memsyn_cli.entry import main
 
 main()

@@ -25,7 +25,7 @@ class Design(BaseModel):
     topology: Topology
     kinematics: dict[str, Any]  # {"method": ..., method-specific keys}
     prb: PrbLinkage | None = None
-    scale: float = 1.0  # drawn device / PRB linkage
+    scale: float = Field(1.0, gt=0)  # drawn device / PRB linkage
     motion_scaled: bool = False  # a task of positions drawn at a scale other than 1: the motion is not the spec's
     scale_note: str | None = None  # what the scale does to the motion, in words, when it changes it
     hinges: list[Hinge] = Field(default_factory=list)
@@ -58,6 +58,21 @@ class Design(BaseModel):
                 for k, conf in enumerate(confs):
                     if not nodes <= set(conf):
                         raise ValueError(f"prb.{key}.{k}: lacks {sorted(nodes - set(conf))}")
+            if self.prb.configurations and not 0 <= self.prb.reference < len(self.prb.configurations):
+                raise ValueError(f"prb.reference: no configuration {self.prb.reference}")
+        joints = set(self.prb.joints) if self.prb is not None else set()
+        links = set(self.prb.links) if self.prb is not None else set()
+        for k, h in enumerate(self.hinges):
+            if h.joint not in joints:
+                raise ValueError(f"hinges.{k}.joint: names a joint {h.joint!r} the PRB linkage does not have")
+            unknown = sorted({*h.beam_link, h.pin_link, h.socket_link} - links)
+            if unknown:
+                raise ValueError(f"hinges.{k}.beam_link: names links {unknown} the PRB linkage does not have")
+        if (where := _non_finite(self.model_dump(exclude={"layout"}), "")):  # the layout's vertices are checked by type
+            raise ValueError(f"{where}: must be a finite number (not NaN or infinity)")
+        if self.hinges and any(h.beam.radius_um <= 0 or h.beam.width_um <= 0 for h in self.hinges):
+            k = next(k for k, h in enumerate(self.hinges) if h.beam.radius_um <= 0 or h.beam.width_um <= 0)
+            raise ValueError(f"hinges.{k}.beam: radius and width must be positive")
         return self
 
     @property
@@ -70,6 +85,25 @@ class Design(BaseModel):
     @classmethod
     def from_json(cls, text: str) -> "Design":
         return cls.model_validate_json(text)
+
+
+def _non_finite(data, where: str) -> str | None:
+    """The dotted path of the first NaN or infinity in plain data, or None (iterative: no recursion limit)."""
+    import math
+
+    stack = [(where, data)]
+    while stack:
+        at, v = stack.pop()
+        if isinstance(v, float) and not math.isfinite(v):
+            return at.lstrip(".")
+        if isinstance(v, dict):
+            stack.extend((f"{at}.{k}", x) for k, x in v.items())
+        elif isinstance(v, (list, tuple)):
+            stack.extend((f"{at}.{i}", x) for i, x in enumerate(v))
+    return None
+
+
+MAX_DESIGN_BYTES = 256 * 2**20  # a 100k-polygon layout is some tens of MB
 
 
 def load(path) -> Design:
@@ -86,21 +120,48 @@ def load(path) -> Design:
 
     path = Path(path)
     try:
+        if not path.is_file():  # a FIFO would block, /dev/zero would never end
+            raise InputError("cannot read: not a regular file" if path.exists() else "cannot read: no such file",
+                             "", str(path))
+        if path.stat().st_size > MAX_DESIGN_BYTES:
+            raise InputError(f"larger than {MAX_DESIGN_BYTES // 2**20} MB, so not a design.json memsyn wrote", "", str(path))
         text = path.read_text(encoding="utf-8")
-        return Design.model_validate(json.loads(text))
+        json.loads(text, parse_constant=_refuse_constant)  # syntax errors with their line, NaN/Infinity refused
+        return Design.model_validate_json(text, strict=True)  # "1" and true are not layer numbers
     except OSError as exc:
         raise InputError(f"cannot read: {exc.strerror}", "", str(path)) from None
     except UnicodeDecodeError:
         raise InputError("cannot read: not UTF-8 text, so not a design.json", "", str(path)) from None
+    except RecursionError:
+        raise InputError("invalid JSON: nested too deeply to be a design.json", "", str(path), 1) from None
     except json.JSONDecodeError as exc:
         raise InputError(f"invalid JSON: {exc.msg} (column {exc.colno})", "", str(path), exc.lineno) from None
+    except _Constant as exc:
+        raise InputError(f"{exc.args[0]} is not a finite number", "", str(path), _line_of_token(text, exc.args[0])) from None
     except ValidationError as exc:
         e = exc.errors(include_url=False)[0]
         field, msg = ".".join(map(str, e["loc"])), e["msg"].removeprefix("Value error, ")
         if not field and ": " in msg:  # a cross-reference check names its own field
             field, msg = msg.split(": ", 1)
-        try:
-            line = line_of(line_map(yaml.compose(text)), field)
-        except yaml.YAMLError:
-            line = None
+        line = None
+        if len(text) < 5_000_000:  # the line map of a huge file is not worth its time
+            try:
+                line = line_of(line_map(yaml.compose(text)), field)
+            except (yaml.YAMLError, RecursionError):
+                line = None
         raise InputError(f"not a valid memsyn design.json: {msg}", field or "design", str(path), line or 1) from None
+
+
+class _Constant(ValueError):
+    pass
+
+
+def _refuse_constant(token: str):
+    raise _Constant(token)
+
+
+def _line_of_token(text: str, token: str) -> int:
+    import re
+
+    m = re.search(r"(?<![\w\"])" + re.escape(token) + r"(?![\w\"])", text)
+    return text.count("\n", 0, m.start()) + 1 if m else 1

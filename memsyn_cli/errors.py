@@ -1,4 +1,5 @@
-"""The two kinds of failure a user sees: bad input (exit 2) and failed design checks (exit 1)."""
+"""The failures a user sees: bad input or an unwritable output (exit 2), failed design checks (exit 1),
+an internal error, a bug (exit 3)."""
 
 from __future__ import annotations
 
@@ -36,3 +37,18 @@ def degenerate(exc) -> InputError:
     where = ".".join(map(str, e["loc"]))
     return InputError(f"this input has no finite result ({exc.title}.{where}: {e['msg'].removeprefix('Value error, ')}); "
                       "check for near-zero or extreme dimensions")
+
+
+class OutputError(InputError):
+    """An output that cannot be written (a full disk, a read-only folder, `-o` below a file, a
+    folder memsyn did not make in the way): one `error:` line and exit 2, like bad input."""
+
+
+INTERNAL = 3  # the exit code of a bug: never 1 (a failed check) nor 2 (bad input)
+
+
+def internal_message(exc: BaseException) -> str:
+    """The one line an internal error (a bug) prints."""
+    text = str(exc).splitlines()[0][:300] if str(exc) else ""
+    return (f"internal error (a bug in memsyn, please report it): {type(exc).__name__}"
+            + (f": {text}" if text else "") + "; run with --debug for the traceback")

@@ -29,7 +29,11 @@ def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str,
     folder = out or path.parent
     if (why := folder_error(folder)):
         return error(why)
-    for p in write_files(design, folder, formats, dxf_version):
+    try:
+        paths = write_files(design, folder, formats, dxf_version)
+    except InputError as err:  # beyond GDSII's range (nothing written), or an output that cannot be written
+        return error(err if err.file else err.located(str(path), None))
+    for p in paths:
         typer.echo(f"wrote {p}")
     return 0
 

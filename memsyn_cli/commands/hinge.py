@@ -12,60 +12,96 @@ from memsyn_cli.commands import error
 
 def register(app: typer.Typer) -> None:
     @app.command("hinge")
-    def hinge(specs: List[Path] = typer.Argument(..., help="One or more hinge spec files (YAML); see `memsyn schema hinge`."),
+    def hinge(ctx: typer.Context,
+              specs: List[Path] = typer.Argument(..., help="Hinge spec files (YAML) and folders; see `memsyn schema hinge`."),
               as_json: bool = typer.Option(False, "--json", help="Print the report(s) as JSON (a list for several specs)."),
               out: Optional[Path] = typer.Option(None, "-o", "--out",
-                                                 help="Write OUT/<name>/hinge.json and hinge.png (default without --json: out/).")):
+                                                 help="Write OUT/<name>/hinge.json and hinge.png (default without --json: out/)."),
+              quiet: bool = typer.Option(False, "-q", "--quiet", help="Print only errors, failed checks and the tally line."),
+              jobs: Optional[int] = typer.Option(None, "-j", "--jobs", help="Worker processes (default: the CPU count; 1 = in this process)."),
+              junit: Optional[Path] = typer.Option(None, "--junit", help="Write a JUnit XML report (one testcase per spec)."),
+              force: bool = typer.Option(False, "--force", help="Rerun specs that are unchanged since their last output.")):
         """Analyse hinges: stiffness, compliance, centre of elastic weights, finite rotation poles, strain."""
-        raise typer.Exit(run(specs, as_json, out))
+        root = ctx.find_root()
+        raise typer.Exit(run(specs, as_json, out, quiet, jobs, junit, force, bool((root.obj or {}).get("debug"))))
 
 
-def run(specs: list[Path], as_json: bool, out: Path | None) -> int:
-    import json
+COLUMNS = (("k (µN·µm/rad)", "stiffness_uNum_per_rad"), ("allowable (°)", "allowable_rotation_deg"),
+           ("peak strain", "peak_strain_at_required"), ("drift (µm)", "drift_at_required_um"))
 
-    from pydantic import ValidationError
 
-    from memsyn_cli.errors import InputError, degenerate
-    from memsyn_cli.export.files import folder_error, write_folder
+def prepare(path: Path, group: str, index: int, write: bool):
+    from memsyn_cli import batch
+    from memsyn_cli.errors import InputError
+    from memsyn_cli.spec.hinge import HingeSpec
+    from memsyn_cli.spec.loader import load
+
+    try:
+        spec, lines = load(path, HingeSpec)
+    except InputError as err:
+        return batch.Prepared(error=batch.Result(index, path.stem, str(path), group, "invalid", 2, message=str(err)))
+    options = {"files": write}
+    return batch.Prepared([batch.Task(index, "hinge", spec.name, str(path), group, spec, lines, options,
+                                      batch.input_hash("hinge", spec, options))])
+
+
+def work(task):
+    """One hinge: the analysis, its table, and (when writing) hinge.json and hinge.png as bytes."""
+    from memsyn_cli import batch
+    from memsyn_cli.export.files import render
     from memsyn_cli.mechanics import materials
     from memsyn_cli.mechanics.report import analyse, beam_from_spec
-    from memsyn_cli.spec.hinge import HingeSpec
-    from memsyn_cli.spec.loader import line_of, load
 
-    reports, code = [], 0
+    spec = task.spec
+    rep = analyse(spec)
+    files = None
+    if task.options["files"]:
+        from memsyn_cli.mechanics.plot import hinge_figure
+
+        beam = beam_from_spec(spec.beam, materials.resolve(spec.material), spec.process.depth_um, spec.analysis.nodes)
+        files = render({
+            "hinge.json": (rep.model_dump_json(indent=2) + "\n").encode(),
+            "hinge.png": lambda p: hinge_figure(beam, rep, p, elements=spec.analysis.elements, shear=spec.analysis.shear,
+                                                shear_factor=spec.shear_factor)})
+    failed = [f"{c.name}: {c.detail}" for c in rep.checks if not c.passed]
+    figures = {"stiffness_uNum_per_rad": rep.rotational_stiffness_uNum_per_rad,
+               "allowable_rotation_deg": rep.allowable_rotation_deg, "peak_strain_at_required": rep.peak_strain_at_required,
+               "drift_at_required_um": rep.drift_at_required_um, "length_um": rep.length_um}
+    return batch.Outcome(code=1 if failed else 0, files=files, figures=figures, failed_checks=failed, text=table(rep),
+                         report=rep.model_dump(mode="json"))
+
+
+def run(specs: list[Path], as_json: bool, out: Path | None, quiet: bool = False, jobs: int | None = None,
+        junit: Path | None = None, force: bool = False, debug: bool = False) -> int:
+    import json
+
+    from memsyn_cli import batch
+    from memsyn_cli.errors import InputError
+    from memsyn_cli.export.files import folder_error
+
     folder = out if out is not None else (None if as_json else Path("out"))
     if folder is not None and (why := folder_error(folder)):
         return error(why)
-    for path in specs:
-        try:
-            spec, lines = load(path, HingeSpec)
-            try:
-                rep = analyse(spec)
-            except InputError as err:
-                raise err.located(str(path), line_of(lines, err.field)) from None
-            except ValidationError as exc:
-                raise degenerate(exc).located(str(path), None) from None
-        except InputError as err:
-            return error(err)
-        if any(not c.passed for c in rep.checks):
-            code = 1
-        reports.append(rep)
-        if folder is not None:
-            from memsyn_cli.mechanics.plot import hinge_figure
+    if jobs is not None and jobs < 1:
+        return error("--jobs: must be at least 1")
+    # --json prints the reports and nothing else on stdout (it is for programs)
+    opts = batch.Options(out=folder, jobs=jobs or batch.default_jobs(), quiet=quiet or as_json, junit=junit,
+                         force=force or as_json, debug=debug, columns=COLUMNS, what="hinges", suite="memsyn hinge")
+    try:
+        if as_json:
+            import contextlib
+            import io
 
-            beam = beam_from_spec(spec.beam, materials.resolve(spec.material), spec.process.depth_um, spec.analysis.nodes)
-            write_folder(folder, spec.name, {
-                "hinge.json": lambda p, r=rep: p.write_text(r.model_dump_json(indent=2) + "\n", encoding="utf-8"),
-                "hinge.png": lambda p, b=beam, r=rep: hinge_figure(b, r, p, elements=spec.analysis.elements,
-                                                                        shear=spec.analysis.shear,
-                                                                        shear_factor=spec.shear_factor)})
-        if not as_json:
-            typer.echo(table(rep))
-            if folder is not None:
-                typer.echo(f"  wrote {folder / spec.name}/hinge.json, hinge.png")
+            with contextlib.redirect_stdout(io.StringIO()):
+                code, results = batch.run("hinge", specs, opts, lambda p, g, i: prepare(p, g, i, folder is not None))
+        else:
+            code, results = batch.run("hinge", specs, opts, lambda p, g, i: prepare(p, g, i, folder is not None))
+    except InputError as err:
+        return error(err)
     if as_json:
-        data = [r.model_dump(mode="json") for r in reports]
-        typer.echo(json.dumps(data[0] if len(data) == 1 else data, indent=2))
+        data = [r.report for r in results if r.report is not None]
+        if data:
+            typer.echo(json.dumps(data[0] if len(data) == 1 and len(results) == 1 else data, indent=2))
     return code
 
 

@@ -1,13 +1,17 @@
-"""`memsyn synth SPEC... -o DIR`: each spec on its own; the exit code is the worst of them."""
+"""`memsyn synth PATH... -o DIR`: each spec (or sweep variant) on its own; the exit code is the worst.
+
+The batch machinery (discovery, skipping, the pool, Dask, reports) is memsyn_cli.batch; this
+module says what one design task is: `prepare` loads a spec file into tasks, `work` runs one.
+"""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-import typer
-
 from memsyn_cli.commands import error
 from memsyn_cli.errors import InputError
+
+COLUMNS = (("scale", "scale"), ("hinges", "hinges"), ("checks ok", "checks_passed"), ("failed", "checks_failed"))
 
 
 def summary(design, folder: Path | None) -> str:
@@ -39,38 +43,75 @@ def summary(design, folder: Path | None) -> str:
     return "\n".join(lines)
 
 
-def synth_one(path: Path, out: Path, formats, quiet: bool, seen: dict[str, Path]) -> int:
-    """One spec; `seen` maps the names this run has written to their specs (two specs, one folder: refused)."""
-    from pydantic import ValidationError
+def figures(design) -> dict:
+    """A design's key results by name: the summary table's columns, a sweep's objective and constraints."""
+    failed = sum(not c.passed for c in design.checks)
+    f: dict = {"scale": design.scale, "hinges": len(design.hinges), "checks_passed": len(design.checks) - failed,
+               "checks_failed": failed}
+    for key, v in design.kinematics.items():
+        if isinstance(v, (int, float)) and not isinstance(v, bool):
+            f[key] = v
+    if design.prb is not None and design.prb.links:
+        lengths = [l.length_um for l in design.prb.links.values()]
+        f.update(link_um_min=min(lengths), link_um_max=max(lengths))
+    if design.hinges:
+        hs = design.hinges
+        f.update(hinge_radius_um_min=min(h.beam.radius_um for h in hs), hinge_radius_um_max=max(h.beam.radius_um for h in hs),
+                 hinge_width_um_min=min(h.beam.width_um for h in hs),
+                 peak_strain_max=max(h.peak_strain_at_required for h in hs),
+                 drift_um_max=max(h.drift_um for h in hs),
+                 stiffness_uNum_per_rad_max=max(h.rotational_stiffness_uNum_per_rad for h in hs))
+    if design.layout is not None:
+        x0, y0, x1, y1 = design.layout.bbox_um
+        f.update(layout_width_um=x1 - x0, layout_height_um=y1 - y0, layout_area_mm2=(x1 - x0) * (y1 - y0) * 1e-6)
+    return f
 
-    from memsyn_cli.errors import degenerate
-    from memsyn_cli.export.files import write_design_folder
-    from memsyn_cli.pipeline import run
+
+def prepare(path: Path, group: str, index: int, formats: tuple[str, ...]):
+    """A spec file as tasks: one, or a sweep's variants; or the error that it cannot be read."""
+    from memsyn_cli import batch, sweep
     from memsyn_cli.spec.design import DesignSpec
-    from memsyn_cli.spec.loader import line_of, load
+    from memsyn_cli.spec.loader import read, validate
 
-    lines = {}
+    options = {"formats": list(formats)}
+    lines: dict = {}
     try:
-        spec, lines = load(path, DesignSpec)
-        if spec.name in seen:
-            raise InputError(f"{spec.name!r} is also the name of {seen[spec.name]} in this run: both would write "
-                             f"{out / spec.name}/", "name")
-        seen[spec.name] = path
-        try:
-            design = run(spec)
-        except ValidationError as exc:
-            raise degenerate(exc) from None
+        data, lines = read(path)
+        spec = validate(DesignSpec, data, lines, str(path))
+        if spec.sweep is None:
+            return batch.Prepared([batch.Task(index, "design", spec.name, str(path), group, spec, lines, options,
+                                              batch.input_hash("design", spec, options))])
+        plan = sweep.expand(spec, data, lines, str(path))
     except InputError as err:
         if not err.file:
+            from memsyn_cli.spec.loader import line_of
+
             err = err.located(str(path), line_of(lines, err.field) if err.field else None)
-        return error(err)
-    folder = write_design_folder(design, out, formats)
-    if not quiet or not design.passed:
-        typer.echo(summary(design, folder))
-    return 0 if design.passed else 1
+        return batch.Prepared(error=batch.Result(index, path.stem, str(path), group, "invalid", 2, message=str(err)))
+    tasks = [batch.Task(index + k, "design", v.name, str(path), group, v.spec, lines, options,
+                        batch.input_hash("design", v.spec, options), sweep=plan.name, params=v.params, fields=v.fields)
+             for k, v in enumerate(plan.variants)]
+    return batch.Prepared(tasks, sweep=plan)
 
 
-def synth_many(paths, out: Path, formats, quiet: bool) -> int:
+def work(task):
+    """One design: the pipeline, then every file rendered to bytes (the client writes them)."""
+    from memsyn_cli import batch
+    from memsyn_cli.export.files import design_writers, render
+    from memsyn_cli.pipeline import run
+
+    design = run(task.spec)
+    files = render(design_writers(design, task.options["formats"]))
+    return batch.Outcome(code=0 if design.passed else 1, files=files, figures=figures(design),
+                         failed_checks=[f"{c.name}" + (f" [{c.location}]" if c.location else "") + f": {c.detail}"
+                                        for c in design.checks if not c.passed],
+                         text=summary(design, None))
+
+
+def synth_many(paths, out: Path, formats, quiet: bool, jobs: int | None = None, junit: Path | None = None,
+               summary_file: Path | None = None, force: bool = False, scheduler: str | None = None,
+               debug: bool = False) -> int:
+    from memsyn_cli import batch
     from memsyn_cli.export.files import FORMATS, folder_error
 
     bad = [f for f in formats if f not in FORMATS]
@@ -78,5 +119,13 @@ def synth_many(paths, out: Path, formats, quiet: bool) -> int:
         return error(f"--formats: unknown output {bad[0]!r}; choose from {', '.join(FORMATS)}")
     if (why := folder_error(out)):
         return error(why)
-    seen: dict[str, Path] = {}
-    return max([synth_one(Path(p), out, formats, quiet, seen) for p in paths])
+    if jobs is not None and jobs < 1:
+        return error("--jobs: must be at least 1")
+    opts = batch.Options(out=Path(out), jobs=jobs or batch.default_jobs(), quiet=quiet, junit=junit, summary=summary_file,
+                         force=force, scheduler=scheduler, debug=debug, columns=COLUMNS, suite="memsyn synth")
+    fmts = tuple(f for f in FORMATS if f in formats)
+    try:
+        code, _ = batch.run("design", paths, opts, lambda p, g, i: prepare(p, g, i, fmts))
+    except InputError as err:
+        return error(err)
+    return code

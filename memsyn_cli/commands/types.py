@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Optional
 
@@ -12,18 +13,22 @@ from memsyn_cli.commands import error
 
 def register(app: typer.Typer) -> None:
     @app.command("types")
-    def types(dof: int = typer.Option(..., "--dof", help="Mobility F of the chains (Grübler), >= 1."),
-              links: int = typer.Option(..., "--links", help="Number of links n, ground included (4..12)."),
+    def types(dof: str = typer.Option(..., "--dof", help="Mobility F of the chains (Grübler), >= 1."),
+              links: str = typer.Option(..., "--links", help="Number of links n, ground included (4..12)."),
               include_fractionated: bool = typer.Option(False, "--include-fractionated",
                                                         help="Also list chains that fall apart at one link."),
               as_json: bool = typer.Option(False, "--json", help="Print the atlas as JSON."),
+              quiet: bool = typer.Option(False, "-q", "--quiet", help="Print only errors and one summary line."),
               out: Optional[Path] = typer.Option(None, "-o", "--out",
                                                  help="Write DIR/atlas.png (drawing) and DIR/types.json.")):
         """Number and type synthesis: every planar kinematic chain with F DOF and N links."""
-        raise typer.Exit(run(dof, links, include_fractionated, as_json, out))
+        for opt, v in (("--dof", dof), ("--links", links)):
+            if not re.fullmatch(r"[+-]?[0-9]{1,6}", v.strip()):
+                raise typer.Exit(error(f"{opt}: must be a whole number, not {v!r}"))
+        raise typer.Exit(run(int(dof), int(links), include_fractionated, as_json, out, quiet))
 
 
-def run(dof: int, links: int, include_fractionated: bool, as_json: bool, out: Path | None) -> int:
+def run(dof: int, links: int, include_fractionated: bool, as_json: bool, out: Path | None, quiet: bool = False) -> int:
     import json
 
     from memsyn_cli.errors import InputError
@@ -38,13 +43,16 @@ def run(dof: int, links: int, include_fractionated: bool, as_json: bool, out: Pa
     except InputError as err:
         return error(f"--{err.field}: {err.message}" if err.field else err.message)  # the option it is about
     rep = report(atlas)
-    if as_json:
+    L = atlas.joints - atlas.links + 1
+    head = (f"{atlas.dof}-DOF planar kinematic chains with {atlas.links} links "
+            f"({atlas.joints} joints, {L} loops): {atlas.count} chains, {rep['mechanisms']} mechanisms "
+            f"(distinct ground links)" + (", fractionated included" if include_fractionated else ""))
+    if quiet and not as_json:
+        typer.echo(head)
+    elif as_json:
         typer.echo(json.dumps(rep, indent=1))
     else:
-        L = atlas.joints - atlas.links + 1
-        typer.echo(f"{atlas.dof}-DOF planar kinematic chains with {atlas.links} links "
-                   f"({atlas.joints} joints, {L} loops): {atlas.count} chains, {rep['mechanisms']} mechanisms "
-                   f"(distinct ground links)" + (", fractionated included" if include_fractionated else ""))
+        typer.echo(head)
         for a, c in atlas.assortments:
             typer.echo(f"  {number.Assortment(a).label():<16} {c:6d}")
         shown = atlas.chains[:60]
@@ -60,6 +68,6 @@ def run(dof: int, links: int, include_fractionated: bool, as_json: bool, out: Pa
 
         paths = write_into(out, {"types.json": lambda p: p.write_text(json.dumps(rep, indent=1)),
                                  "atlas.png": lambda p: draw_atlas(atlas, p)})
-        if not as_json:
+        if not as_json and not quiet:
             typer.echo("wrote " + " and ".join(map(str, paths)))
     return 0

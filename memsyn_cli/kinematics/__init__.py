@@ -56,4 +56,8 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
         avail = sorted(m for m in METHODS if applies(m))
         raise InputError(f"method {synthesis.method!r} does not apply to mechanism {topology.kind!r}; "
                          f"available for it: {', '.join(avail) or 'none yet'}", "synthesis.method")
-    return method_module(synthesis.method).synthesize(topology, mechanism, synthesis)
+    result = method_module(synthesis.method).synthesize(topology, mechanism, synthesis)
+    from memsyn_cli.kinematics import degeneracy
+
+    degeneracy.check(result, synthesis)  # singular data "solve" too: refuse absurd linkages as bad input
+    return result

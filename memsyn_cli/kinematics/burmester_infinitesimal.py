@@ -202,6 +202,9 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
     k_sel = _select(an.burmester, synthesis.select)
     B = an.burmester[k_sel]
     B_uv = coupler_uv(L, E, B.xy)
+    if B.centre is None or B.radius is None:  # a degenerate linkage: B's circle is a line
+        raise InputError("the selected Burmester point's circle has its centre at infinity (degenerate four-bar "
+                         "dimensions); choose other dimensions or another point", "synthesis.fourbar_um")
 
     # B's exact path over the crank range and its deviation from the circle (an evaluation, not a fit)
     phis = phi0 + rng * np.linspace(-1.0, 1.0, 81)

@@ -155,7 +155,11 @@ def _motion(prb: PrbLinkage, bodies: dict[str, Polygon]) -> list[Check]:
         names = list(moved)
         for i, a in enumerate(names):
             for b in names[i + 1:]:
-                area = moved[a].intersection(moved[b]).area
+                try:
+                    area = moved[a].intersection(moved[b]).area
+                except shapely.errors.GEOSException:  # rotating a body whose ring nearly touches itself can make
+                    # it self-intersect (e.g. process.depth_um: 10000); the overlay needs valid polygons
+                    area = shapely.make_valid(moved[a]).intersection(shapely.make_valid(moved[b])).area
                 if area > 1e-6:
                     clashes.append(f"{a}–{b} overlap {area:.1f} µm² at {label}")
     more = f"; and {len(clashes) - 3} more" if len(clashes) > 3 else ""

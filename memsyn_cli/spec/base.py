@@ -27,6 +27,8 @@ def _finite_only(v: float) -> float:
 def _name(v: str) -> str:
     if set(v) == {"."}:
         raise ValueError("'.' and '..' are not names")
+    if v.startswith("."):  # OUT/.git, and memsyn's own temporary folders OUT/.<name>.new.*
+        raise ValueError("must not begin with '.' (hidden folders such as .git, and memsyn's temporary folders, do)")
     return v
 
 

@@ -12,6 +12,7 @@ from memsyn_cli.spec.material import MaterialSpec, ProcessSpec
 from memsyn_cli.spec.mechanism import Mechanism
 from memsyn_cli.spec.methods import Synthesis
 from memsyn_cli.spec.validation import ValidationSpec
+from memsyn_cli.spec.sweep import SweepSpec
 
 
 class HingeDesignSpec(Strict):
@@ -77,3 +78,4 @@ class DesignSpec(Strict):
     hinges: HingeDesignSpec = HingeDesignSpec()  # how joints become curved-beam hinges (all optional)
     layout: LayoutSpec = LayoutSpec()  # scale, link width, arc tolerance and the layer map
     validation: ValidationSpec = ValidationSpec()  # kinetostatic validation of the drawn device
+    sweep: SweepSpec | None = None  # variants over spec fields, each its own design (memsyn_cli/sweep.py, docs/ci.md)

@@ -20,18 +20,43 @@ LineMap = dict[tuple, int]
 MAX_SPEC_BYTES = 1_000_000  # a spec is a few hundred bytes; anything this big is a mistake
 
 
+MAX_DEPTH = 64  # a spec is a few levels deep; PyYAML's composer recurses, ~500 levels overflow the stack
+MAX_DIGITS = 100  # an integer longer than this is no dimension (and past 4300 digits Python refuses to read it)
+_INT, _FLOAT = "tag:yaml.org,2002:int", "tag:yaml.org,2002:float"
+
+
 class _Loader(yaml.SafeLoader):
-    """SafeLoader that also reads 1e5 and 1.0e5 as numbers (YAML 1.2; PyYAML's 1.1 rule wants 1.0e+5)."""
+    """SafeLoader whose numbers are plain decimals only (YAML 1.2's core schema): 1e5 and 1.0e5 are
+    numbers (PyYAML's 1.1 rule wants 1.0e+5), while YAML 1.1's base-60 `16:40` (= 1000), `0x1F`,
+    `017` (octal 15) and `1_000` are strings, which the spec then refuses as not a number."""
 
 
+_Loader.yaml_implicit_resolvers = {
+    k: [(tag, rx) for tag, rx in v if tag not in (_INT, _FLOAT)] for k, v in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+_Loader.add_implicit_resolver(_INT, re.compile(r"^[-+]?(?:0|[1-9][0-9]{0,%d})$" % (MAX_DIGITS - 1)), list("-+0123456789"))
 _Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-                |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-                |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+    _FLOAT,
+    re.compile(r"""^(?:[-+]?[0-9]+\.[0-9]*(?:[eE][-+]?[0-9]+)?
+                |[-+]?[0-9]+[eE][-+]?[0-9]+
+                |[-+]?\.[0-9]+(?:[eE][-+]?[0-9]+)?
                 |[-+]?\.(?:inf|Inf|INF)
                 |\.(?:nan|NaN|NAN))$""", re.X),
     list("-+0123456789."))
+_NOT_PLAIN = re.compile(r"[-+]?(?:[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?|0[xob][0-9a-fA-F_]+|0[0-9_]+|"
+                        r"[0-9][0-9_]*_[0-9_]*(?:\.[0-9_]*)?|[0-9]{%d,})" % MAX_DIGITS)
+
+
+def _nesting(text: str, file: str) -> None:
+    """Refuse deep nesting before composing (the event parser is iterative, the composer is not)."""
+    depth = 0
+    for ev in yaml.parse(text, Loader=_Loader):
+        if isinstance(ev, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
+            depth += 1
+            if depth > MAX_DEPTH:
+                raise InputError(f"nested more than {MAX_DEPTH} levels deep; a spec is a few levels", "", file,
+                                 ev.start_mark.line + 1)
+        elif isinstance(ev, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
+            depth -= 1
 
 
 def line_map(node: yaml.Node, path: tuple = (), out: LineMap | None = None, seen: set | None = None) -> LineMap:
@@ -79,6 +104,7 @@ def _dotted(loc: tuple) -> str:
 
 def parse_yaml(text: str, file: str) -> tuple[Any, LineMap]:
     try:
+        _nesting(text, file)
         node = yaml.compose(text, Loader=_Loader)
         data = yaml.load(text, Loader=_Loader)
     except yaml.reader.ReaderError as exc:  # a byte YAML does not allow: no mark, only a position
@@ -142,6 +168,9 @@ def validate(model: type[M], data: Any, lines: LineMap, file: str) -> M:
             msg = "required key is missing"
         else:
             msg = msg.removeprefix("Value error, ")
+            if isinstance(err.get("input"), str) and _NOT_PLAIN.fullmatch(err["input"]):
+                msg += (f" ({err['input']!r} is not a plain decimal number: write numbers as 1000, 2.5 or 1e3; "
+                        "YAML 1.1 would read 16:40 as 1000 and 017 as 15)")
             # a check across fields names the key it is about first: "width_um: must be less than ..."
             node = data
             for p in real:
@@ -155,6 +184,12 @@ def validate(model: type[M], data: Any, lines: LineMap, file: str) -> M:
 
 def load(path: str | Path, model: type[M]) -> tuple[M, LineMap]:
     """Read, parse and validate one spec file."""
+    data, lines = read(path)
+    return validate(model, data, lines, str(path)), lines
+
+
+def read(path: str | Path) -> tuple[Any, LineMap]:
+    """Read and parse one spec file (a regular file under the size cap) into data and its line map."""
     p = Path(path)
     try:
         if not p.is_file():
@@ -167,5 +202,4 @@ def load(path: str | Path, model: type[M]) -> tuple[M, LineMap]:
         raise InputError(f"cannot read the spec: {exc.strerror}", "", str(path)) from None
     except UnicodeDecodeError as exc:
         raise InputError(f"cannot read the spec: not UTF-8 text ({exc.reason} at byte {exc.start})", "", str(path)) from None
-    data, lines = parse_yaml(text, str(path))
-    return validate(model, data, lines, str(path)), lines
+    return parse_yaml(text, str(path))

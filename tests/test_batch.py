@@ -1,0 +1,233 @@
+"""CI batch runs (issue 12): folders of specs, exit codes, JUnit and JSON summaries, skipping
+unchanged specs, --jobs 2 byte-identical to --jobs 1, sweeps and their best variant, Dask."""
+
+from __future__ import annotations
+
+import csv
+import json
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import pytest
+
+from tests.common import fourbar_spec
+
+GOOD = fourbar_spec("t-good")
+FAILING = (fourbar_spec("t-fail").replace("ground_um: 1000", "ground_um: 100")
+           .replace("process: {etch: drie, depth_um: 50}", "process: {etch: rie, depth_um: 50}"))
+
+
+def make_tree(root: Path) -> Path:
+    """specs/ with a good spec, a nested good .yml, a spec that fails its checks, a bad one, and a
+    file that is not a spec."""
+    (root / "specs" / "nested" / "deeper").mkdir(parents=True)
+    (root / "specs" / "a_good.yaml").write_text(GOOD)
+    (root / "specs" / "nested" / "deeper" / "good2.yml").write_text(fourbar_spec("t-good2"))
+    (root / "specs" / "nested" / "fail.yaml").write_text(FAILING)
+    (root / "specs" / "bad.yaml").write_text(GOOD.replace("name: t-good", "name: t-bad").replace("ground_um: 1000",
+                                                                                                "ground_um: [1000"))
+    (root / "specs" / "README.txt").write_text("not a spec")
+    (root / "specs" / "hinges").mkdir()  # the other command's spec, found in the folder: noted, not run
+    (root / "specs" / "hinges" / "h.yaml").write_text("name: h\nbeam: {shape: arc, radius_um: 100, width_um: 5}\n")
+    return root / "specs"
+
+
+def junit(path: Path) -> tuple[dict, dict[str, ET.Element]]:
+    suite = ET.parse(path).getroot().find("testsuite")
+    return ({k: int(suite.get(k)) for k in ("tests", "failures", "errors", "skipped")},
+            {c.get("name"): c for c in suite.findall("testcase")})
+
+
+def test_tree_exit_codes_junit_summary_and_skipping(tmp_path, cli):
+    specs = make_tree(tmp_path)
+    out, jx, sj = tmp_path / "out", tmp_path / "junit.xml", tmp_path / "summary.json"
+    code, stdout, stderr = cli("synth", specs, "-o", out, "--formats", "json", "-j", "1", "--junit", jx, "--summary", sj)
+    assert code == 2, (stdout, stderr)  # the worst: one invalid spec
+    assert stderr.count("error: ") == 1 and f"{specs / 'bad.yaml'}:5:" in stderr, stderr
+    assert f"note: {specs / 'hinges' / 'h.yaml'} is a hinge spec" in stdout
+    counts, cases = junit(jx)
+    assert counts == {"tests": 4, "failures": 1, "errors": 1, "skipped": 0}
+    assert cases["t-good2"].get("classname") == str(specs / "nested" / "deeper")
+    assert cases["t-fail"].find("failure") is not None and "scale" in cases["t-fail"].find("failure").text
+    assert cases["bad"].find("error").get("type") == "invalid-input"
+    s = json.loads(sj.read_text())
+    assert (s["total"], s["passed"], s["failed"], s["invalid"], s["skipped"], s["exit_code"]) == (4, 2, 1, 1, 0, 2)
+    assert [r["name"] for r in s["specs"]] == ["t-good", "bad", "t-good2", "t-fail"]  # sorted paths, recursively
+    assert sorted(p.name for p in out.iterdir()) == ["t-fail", "t-good", "t-good2"]
+    tally = [line for line in stdout.splitlines() if line.startswith("memsyn: ")]
+    assert tally == ["memsyn: 4 specs: 2 passed, 1 failed, 1 invalid; 0 skipped (unchanged since their last output) in "
+                     + tally[0].rsplit(" in ", 1)[1]]
+
+    # the second run skips every spec that was written; the codes stay what they were
+    before = {p: p.stat().st_mtime_ns for p in out.rglob("*")}
+    code, stdout, _ = cli("synth", specs, "-o", out, "--formats", "json", "-j", "1", "-q", "--summary", sj, "--junit", jx)
+    s = json.loads(sj.read_text())
+    assert code == 2 and s["skipped"] == 3 and s["failed"] == 1
+    assert {p: p.stat().st_mtime_ns for p in out.rglob("*")} == before  # nothing rewritten
+    counts, cases = junit(jx)
+    assert counts == {"tests": 4, "failures": 1, "errors": 1, "skipped": 2}
+    assert len([line for line in stdout.splitlines() if line.startswith("memsyn: ")]) == 1  # one tally line with -q
+
+    # a changed spec reruns alone
+    (specs / "nested" / "deeper" / "good2.yml").write_text(fourbar_spec("t-good2").replace("depth_um: 50", "depth_um: 40"))
+    code, _, _ = cli("synth", specs, "-o", out, "--formats", "json", "-j", "1", "-q", "--summary", sj)
+    s = json.loads(sj.read_text())
+    assert s["skipped"] == 2 and [r["name"] for r in s["specs"] if not r["skipped"] and r["status"] != "invalid"] == ["t-good2"]
+    assert json.loads((out / "t-good2" / "design.json").read_text())["spec"]["process"]["depth_um"] == 40
+    # a different set of outputs is a different input; --force reruns all
+    code, _, _ = cli("synth", specs, "-o", out, "-j", "1", "-q", "--summary", sj, "--formats", "json", "--force")
+    assert json.loads(sj.read_text())["skipped"] == 0
+
+
+def test_all_passing_exit_0_and_failing_exit_1(tmp_path, cli):
+    (tmp_path / "g.yaml").write_text(GOOD)
+    assert cli("synth", tmp_path / "g.yaml", "-o", tmp_path / "o", "--formats", "json", "-q")[0] == 0
+    (tmp_path / "f.yaml").write_text(FAILING)
+    assert cli("synth", tmp_path, "-o", tmp_path / "o", "--formats", "json", "-q", "-j", "1")[0] == 1
+
+
+def test_name_clash_is_refused_before_anything_is_written(tmp_path, cli):
+    (tmp_path / "a.yaml").write_text(GOOD)
+    (tmp_path / "b.yaml").write_text(GOOD)
+    code, _, err = cli("synth", tmp_path, "-o", tmp_path / "out", "--formats", "json", "-j", "1")
+    assert code == 2 and f"{tmp_path / 'b.yaml'}:1: name:" in err and str(tmp_path / "a.yaml") in err
+
+
+def test_no_spec_files(tmp_path, cli):
+    (tmp_path / "empty").mkdir()
+    code, _, err = cli("synth", tmp_path / "empty", "-o", tmp_path / "out")
+    assert code == 2 and "no spec files" in err
+
+
+def _tree_bytes(folder: Path) -> dict[str, bytes]:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+@pytest.fixture(scope="module")
+def jobs1(tmp_path_factory):
+    """Two specs with every output (masks and pictures) at --jobs 1: the reference."""
+    d = tmp_path_factory.mktemp("jobs")
+    (d / "specs").mkdir()
+    (d / "specs" / "a.yaml").write_text(GOOD)
+    (d / "specs" / "b.yaml").write_text(fourbar_spec("t-b").replace("depth_um: 50", "depth_um: 40"))
+    from typer.testing import CliRunner
+
+    from memsyn_cli.cli import app
+
+    r = CliRunner().invoke(app, ["synth", str(d / "specs"), "-o", str(d / "out1"), "-j", "1"])
+    assert r.exit_code == 0, r.output
+    return d, _tree_bytes(d / "out1")
+
+
+def test_jobs_2_is_byte_identical_to_jobs_1(jobs1, cli):
+    d, ref = jobs1
+    assert {"t-good/mask.gds", "t-good/mask.dxf", "t-good/preview.png", "t-b/.memsyn"} <= set(ref)
+    code, _, err = cli("synth", d / "specs", "-o", d / "out2", "-j", "2")
+    assert code == 0, err
+    assert _tree_bytes(d / "out2") == ref
+
+
+def test_dask_local_cluster_is_byte_identical(jobs1, cli):
+    distributed = pytest.importorskip("distributed")
+    d, ref = jobs1
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        code, _, err = cli("synth", d / "specs", "-o", d / "out-dask", "--scheduler", cluster.scheduler_address)
+    assert code == 0, err
+    assert _tree_bytes(d / "out-dask") == ref
+
+
+def test_dask_unreachable_scheduler_is_an_error(tmp_path, cli):
+    pytest.importorskip("distributed")
+    (tmp_path / "g.yaml").write_text(GOOD)
+    code, _, err = cli("synth", tmp_path / "g.yaml", "-o", tmp_path / "o", "--formats", "json",
+                       "--scheduler", "tcp://127.0.0.1:9")
+    assert code == 2 and "--scheduler" in err and err.count("\n") == 1, err
+
+
+SWEEP = GOOD.replace("name: t-good", "name: t-sw") + """sweep:
+  grid:
+    hinges.width_um: [3, 4]
+    process.depth_um: [40, 50]
+  objective:
+    maximize: hinge_radius_um_min
+    constraints: {layout_area_mm2: {max: 0.815}}
+"""
+
+
+def test_sweep_table_and_best_variant(tmp_path, cli):
+    spec = tmp_path / "sw.yaml"
+    spec.write_text(SWEEP)
+    out, sj = tmp_path / "out", tmp_path / "s.json"
+    code, stdout, err = cli("synth", spec, "-o", out, "--formats", "json", "-j", "1", "--summary", sj)
+    assert code == 1, (stdout, err)  # the 4 µm beams drift too far: those variants fail their checks
+    assert sorted(p.name for p in out.iterdir()) == ["t-sw", "t-sw-000", "t-sw-001", "t-sw-002", "t-sw-003"]
+    rows = list(csv.DictReader((out / "t-sw" / "sweep.csv").open()))
+    assert [(r["variant"], r["hinges.width_um"], r["process.depth_um"]) for r in rows] == [
+        ("t-sw-000", "3", "40"), ("t-sw-001", "3", "50"), ("t-sw-002", "4", "40"), ("t-sw-003", "4", "50")]
+    # each variant is the spec with its values set
+    for r in rows:
+        d = json.loads((out / r["variant"] / "design.json").read_text())
+        assert d["spec"]["hinges"]["width_um"] == float(r["hinges.width_um"])
+        assert d["spec"]["process"]["depth_um"] == float(r["process.depth_um"])
+        assert float(r["hinge_radius_um_min"]) == min(h["beam"]["radius_um"] for h in d["hinges"])
+    passed = [r for r in rows if r["status"] == "passed"]
+    feasible = [r for r in passed if float(r["layout_area_mm2"]) <= 0.815]
+    assert [r["variant"] for r in rows if r["feasible"] == "yes"] == [r["variant"] for r in feasible]
+    best = max(feasible, key=lambda r: float(r["hinge_radius_um_min"]))
+    assert best != max(passed, key=lambda r: float(r["hinge_radius_um_min"]))  # the constraint decided it
+    s = json.loads(sj.read_text())
+    assert s["sweeps"][0]["best"] == best["variant"]
+    assert f"best {best['variant']}" in stdout
+
+
+def test_sweep_value_error_names_the_sweep_field(tmp_path, cli):
+    spec = tmp_path / "sw.yaml"
+    spec.write_text(SWEEP.replace("hinges.width_um: [3, 4]", "hinges.width_um: [3, 0.5]"))
+    code, _, err = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json", "-j", "1")
+    line = SWEEP.splitlines().index("    hinges.width_um: [3, 4]") + 1
+    assert code == 2 and f"{spec}:{line}: sweep.grid.hinges.width_um:" in err and "t-sw-002" in err, err
+    # the process's minimum line is checked by the pipeline: the other variants still ran
+    assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["t-sw", "t-sw-000", "t-sw-001"]
+    rows = list(csv.DictReader((tmp_path / "out" / "t-sw" / "sweep.csv").open()))
+    assert [r["status"] for r in rows] == ["passed", "passed", "invalid", "invalid"]
+
+
+def test_sweep_type_error_is_found_before_anything_runs(tmp_path, cli):
+    spec = tmp_path / "sw.yaml"
+    spec.write_text(SWEEP.replace("hinges.width_um: [3, 4]", "hinges.width_um: [3, wide]"))
+    code, _, err = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json", "-j", "1")
+    line = SWEEP.splitlines().index("    hinges.width_um: [3, 4]") + 1
+    assert code == 2 and f"{spec}:{line}: sweep.grid.hinges.width_um:" in err and "'wide'" in err, err
+    assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+def test_sweep_zip_and_unknown_field(tmp_path, cli):
+    spec = tmp_path / "z.yaml"
+    spec.write_text(GOOD.replace("name: t-good", "name: t-zip")
+                    + "sweep:\n  zip:\n    hinges.width_um: [5, 6]\n    hinges.colour: [1, 2]\n")
+    code, _, err = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json", "-j", "1")
+    assert code == 2 and "sweep.zip.hinges.colour" in err and "unknown key" in err, err
+
+
+def test_hinge_over_many_specs_quiet_junit(tmp_path, cli):
+    root = Path(__file__).resolve().parents[1] / "specs" / "hinges"
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\nbeam:\n  shape: arc\n  radius_um: -3\n  width_um: 5\nanalysis:\n  moments_uNum: {max: 1}\n")
+    jx = tmp_path / "j.xml"
+    code, stdout, err = cli("hinge", root, bad, "-q", "-j", "2", "--junit", jx, "-o", tmp_path / "out")
+    assert code == 2 and "bad.yaml:4" in err
+    counts, _ = junit(jx)
+    assert counts["tests"] == len(list(root.glob("*.yaml"))) + 1 and counts["errors"] == 1
+    assert stdout.strip().splitlines()[-1].startswith("memsyn: 4 hinges: 3 passed")
+    assert "centre of elastic weights" not in stdout  # -q
+
+
+def test_types_quiet(cli):
+    code, stdout, _ = cli("types", "--dof", "1", "--links", "6", "-q")
+    assert code == 0 and len(stdout.strip().splitlines()) == 1 and "2 chains" in stdout
+
+
+@pytest.mark.parametrize("value", ["6.0", "six", "1e1"])
+def test_types_links_must_be_whole(cli, value):
+    code, _, err = cli("types", "--dof", "1", "--links", value)
+    assert code == 2 and "--links: must be a whole number" in err
