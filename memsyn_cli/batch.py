@@ -188,7 +188,8 @@ def execute(task: Task) -> Result:
                 params=task.params)
     try:
         try:
-            out = _work_fn(task.kind)(task)
+            with _one_blas_thread():  # the same sums in the same order wherever it runs: identical bytes
+                out = _work_fn(task.kind)(task)
         except ValidationError as exc:
             raise degenerate(exc) from None
     except InputError as err:
@@ -201,6 +202,17 @@ def execute(task: Task) -> Result:
     return Result(**base, status=status, code=out.code, failed_checks=out.failed_checks, figures=out.figures,
                   files=out.files, text=out.text, report=out.report, time_s=time.perf_counter() - t0,
                   worker_rss_mb=_rss_mb())
+
+
+def _one_blas_thread():
+    try:
+        from threadpoolctl import threadpool_limits
+
+        return threadpool_limits(limits=1)
+    except ImportError:  # pragma: no cover
+        import contextlib
+
+        return contextlib.nullcontext()
 
 
 def _rss_mb() -> float:
