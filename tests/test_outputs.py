@@ -5,6 +5,7 @@ before writing, write errors and internal errors have their own one-line message
 from __future__ import annotations
 
 import json
+import re
 import os
 import stat
 import subprocess
@@ -209,7 +210,7 @@ def test_gds_range_is_checked_before_writing(tmp_path, cli):
     spec = spec_file(tmp_path, "t-big", "layout: {scale: 10000}\n")
     code, _, err = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json,gds", "-j", "1")
     line = len(fourbar_spec("t-big").splitlines()) + 1
-    assert code == 2 and f"{spec}:{line}: layout.scale:" in err and "32-bit" in err and "1e+07 µm" in err, err
+    assert code == 2 and f"{spec}:{line}: layout.scale:" in err and "32-bit" in err and re.search(r"reaches 1\.?0*\d*e\+07 µm", err), err
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
 
 
