@@ -13,9 +13,11 @@ from typing import List, Optional
 import typer
 
 from memsyn_cli import __version__
+from memsyn_cli.commands import drc as drc_command
 from memsyn_cli.commands import hinge as hinge_command
 from memsyn_cli.commands import types as types_command
 from memsyn_cli.commands import validate as validate_command
+from memsyn_cli.commands import verify as verify_command
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, rich_markup_mode=None,
                   help="memsyn: from a YAML motion spec to a PRB linkage, flexural hinges and an RIE photomask.")
@@ -93,6 +95,8 @@ def schema(kind: str = typer.Argument("design", help="design (the `synth` spec) 
 hinge_command.register(app)
 types_command.register(app)
 validate_command.register(app)
+drc_command.register(app)
+verify_command.register(app)
 
 
 def _terminated(signum, frame):

@@ -42,4 +42,7 @@ def run(spec: DesignSpec) -> Design:
             design["layout"] = layout.to_layout(kin.prb.scaled(out.scale), out.drawn, spec.layout)
             design["layout"] = frame.complete(design["layout"], spec, spec.name)  # etch, die, text, marks
             checks.append(layout.validity(design["layout"]))
+            from memsyn_cli.layout import drc  # the mask as a fab's DRC sees it: merged per layer
+
+            checks += drc.checks(drc.check_layout(design["layout"], spec.process, spec.layout.arc_tolerance_um))
     return Design(**design, checks=checks)

@@ -29,21 +29,25 @@ def test_platform_draws_and_passes(platform_design):
 
 def test_drawn_beams_centre_on_their_joints(platform_design):
     """Independent of the code's own quadrature: the area centroid of each drawn beam polygon
-    (a uniform annular sector) sits at (2/3)(r2³ - r1³)/(r2² - r1²)·sin α/α from the arc centre,
-    within w²/(12R) of the centreline's R sin α/α, so it must lie within 0.1 µm of the joint."""
+    (a uniform annular sector, reaching equally far into both pads) lies on the arc's axis of
+    symmetry through the joint; the centre of elastic weights of the filleted beam as drawn is
+    checked against the joint in tests/test_mask_geometry.py."""
     d = platform_design
     beams = {p.tag.split(":")[1]: Polygon(p.exterior) for p in d.layout.layers["device"].polygons if p.tag.startswith("beam:")}
     assert set(beams) == set(d.prb.joints)
     for h in d.hinges:
         c = beams[h.joint].centroid
-        assert math.dist((c.x, c.y), h.joint_xy_um) < 0.1
+        O, J = np.asarray(h.beam.center_um), np.asarray(h.joint_xy_um)
+        n = (J - O) / np.linalg.norm(J - O)
+        v = np.array([c.x, c.y]) - O
+        assert abs(n[0] * v[1] - n[1] * v[0]) < 0.1  # on the axis O-J
         assert math.dist(h.center_of_elastic_weights_um, h.joint_xy_um) < 0.1
         # closed form for the elastic centre of a uniform arc
         a = math.radians(abs(h.beam.sweep_deg)) / 2
         off = math.dist(h.beam.center_um, h.joint_xy_um)
         assert off == pytest.approx(h.beam.radius_um * math.sin(a) / a, rel=1e-9)
-        # the drawn beam has the arc's area w·R·2α (to the polygonisation)
-        assert beams[h.joint].area == pytest.approx(h.beam.width_um * h.beam.radius_um * 2 * a, rel=1e-4)
+        # the drawn beam has at least the arc's area w·R·2α (it reaches into its pads)
+        assert beams[h.joint].area >= h.beam.width_um * h.beam.radius_um * 2 * a * (1 - 1e-4)
 
 
 def test_polygons_valid_and_separated(platform_design):

@@ -36,16 +36,72 @@ def arc_segments(radius: float, sweep_rad: float, tol: float) -> int:
     return int(min(MAX_ARC_SEGMENTS, max(4, math.ceil(abs(sweep_rad) / max(step, 1e-12)))))
 
 
-def arc_points(center, radius: float, a0: float, a1: float, tol: float) -> np.ndarray:
+def arc_points(center, radius: float, a0: float, a1: float, tol: float, outside: bool = False) -> np.ndarray:
+    """Vertices of a polygonised arc: on the circle (chords inside it), or with `outside` on the
+    circumscribed polygon (chords tangent to the circle, every chord outside it). The end points
+    stay on the circle either way."""
     n = arc_segments(radius, a1 - a0, tol)
     t = np.linspace(a0, a1, n + 1)
+    if outside and n > 1:  # interior vertices at radius/cos(step/2); the ends stay on the circle
+        step = (a1 - a0) / n
+        tm = np.r_[a0, a0 + step * (np.arange(n) + 0.5), a1]
+        rr = np.r_[radius, np.full(n, radius / math.cos(step / 2)), radius]
+        pts = np.c_[rr * np.cos(tm), rr * np.sin(tm)]
+        # the end chords run from the circle to the first tangent vertex: still outside the circle
+        return np.asarray(center, float) + pts
     return np.asarray(center, float) + radius * np.c_[np.cos(t), np.sin(t)]
 
 
-def annular_sector(center, r_in: float, r_out: float, a0: float, a1: float, tol: float) -> Polygon:
+def annular_sector(center, r_in: float, r_out: float, a0: float, a1: float, tol: float,
+                   inner_outside: bool = False) -> Polygon:
+    """An annular sector; with `inner_outside` its inner (concave) arc is circumscribed, so that the
+    silicon never reaches inside the radius r_in (the trench it faces is at least nominal)."""
     outer = arc_points(center, r_out, a0, a1, tol)
-    inner = arc_points(center, r_in, a1, a0, tol)
+    inner = arc_points(center, r_in, a1, a0, tol, outside=inner_outside)
     return Polygon(np.vstack([outer, inner]))
+
+
+def quad_segs(radius: float, tol: float) -> int:
+    """Segments per quarter circle for shapely's buffer so its arcs deviate at most tol."""
+    return max(2, arc_segments(radius, math.pi / 2, tol))
+
+
+def grow(geom, distance: float, tol: float):
+    """geom dilated by at least `distance` everywhere: shapely's buffer puts its arc vertices on
+    the circle (chords inside it), so the distance is raised until the chords clear it."""
+    q = quad_segs(distance, tol)
+    return geom.buffer(distance / math.cos(math.pi / (4 * q)), quad_segs=q)
+
+
+ROUND_STEP_DEG = 3.0  # the chord step of every rounding a fab's DRC will measure across (see layout.build.radii)
+ROUND_QUAD = math.ceil(90 / ROUND_STEP_DEG)
+
+
+def closing(geom, radius: float, tol: float):
+    """Morphological closing: fills slots narrower than 2 radius and rounds re-entrant corners with
+    that radius; never moves the boundary toward anything at least `radius` away."""
+    q = max(quad_segs(radius, tol), ROUND_QUAD)
+    return shapely.make_valid(geom.buffer(radius, quad_segs=q, join_style="round").buffer(-radius, quad_segs=q))
+
+
+def opening(geom, radius: float, tol: float):
+    """Morphological opening: removes every feature narrower than 2 radius and rounds convex corners
+    with that radius; the result lies inside geom."""
+    q = max(quad_segs(radius, tol), ROUND_QUAD)
+    return shapely.make_valid(geom.buffer(-radius, quad_segs=q).buffer(radius, quad_segs=q))
+
+
+def fillet_shortening(radius: float, width: float) -> float:
+    """How much flexible length two fillets of `radius` at a square beam root take away (µm): the
+    root stiffens as h(x) = w + 2r - 2 sqrt(r² - (r - x)²) over 0 <= x <= r, so the bending compliance
+    ∫ dx / h³ loses ∫ (1 - (w/h)³) dx against the uniform beam (Gauss–Legendre, 64 points: the
+    integrand is smooth, converged to 1e-6 µm)."""
+    if radius <= 0:
+        return 0.0
+    x, wt = np.polynomial.legendre.leggauss(64)
+    x, wt = (x + 1) * radius / 2, wt * radius / 2
+    h = width + 2 * radius - 2 * np.sqrt(np.maximum(radius ** 2 - (radius - x) ** 2, 0.0))
+    return float(np.sum(wt * (1 - (width / h) ** 3)))
 
 
 def disc(center, radius: float, tol: float) -> Polygon:
@@ -53,14 +109,28 @@ def disc(center, radius: float, tol: float) -> Polygon:
 
 
 @dataclass(frozen=True)
+class Root:
+    """Where a beam enters its pad: the link, the stub (the beam's own vertices from inside the pad
+    to a little past its face, so that the pad overlaps the beam) and the face's centre."""
+    link: str
+    stub: Polygon
+    face_xy: tuple[float, float]
+    fillets: Polygon = Polygon()  # the two fillets where the beam's edges meet the pad face
+
+
+@dataclass(frozen=True)
 class HingeParts:
-    beam: Polygon  # the flexible arc only
+    beam: Polygon  # the flexible arc, face to face of its pads
     pin_side: Polygon  # rigid parts of the pin link: disc, arm, pad
     socket_side: Polygon  # rigid parts of the socket link: concave sector, arm, pad
     attach: dict[str, tuple[float, float]]  # link name -> where its bar joins (far end of its pad)
     core: Polygon = Polygon()  # the beam less its end regions, where only its pads may come near
     defects: tuple[str, ...] = ()  # what did not fit, in words
     needs_room: bool = False  # a larger arc would make room (a rotation-bound defect it would not fix)
+    drawn_beam: Polygon = Polygon()  # the beam as drawn: reaching into both pads (they overlap it)
+    roots: tuple[Root, ...] = ()
+    setback_um: float = 0.0  # each pad face lies this far beyond the nominal arc end (see build)
+    keep_off: Polygon = Polygon()  # where no other rigid silicon may be: the trench about the beam, wider at its roots
 
 
 def frame(h: Hinge):
@@ -76,34 +146,113 @@ def frame(h: Hinge):
     return J, O, t, n, alpha, phi_a, phi_b
 
 
-def _pad(O, R, w_beam, w_pad, phi, backward, length) -> tuple[Polygon, np.ndarray]:
-    """A rigid pad continuing the beam end at angle phi along the backward tangent."""
+def _pad(O, R, w_beam, w_pad, phi, backward, length, w_bar=None) -> tuple[Polygon, np.ndarray]:
+    """A rigid pad continuing the beam end at angle phi along the backward tangent; its bar (w_bar
+    wide, default the pad's width) joins it at the returned point."""
     radial = np.array([math.cos(phi), math.sin(phi)])
     end = O + R * radial
     tau = backward / np.linalg.norm(backward)
     half = max(w_pad, w_beam) / 2
     quad = [end - half * radial, end + half * radial, end + half * radial + length * tau, end - half * radial + length * tau]
-    return Polygon(quad), end + (length - w_pad / 2) * tau
+    return Polygon(quad), end + (length - (w_bar or w_pad) / 2) * tau
 
 
-ELBOW = 0.85  # where each arm's elbow sits on the line from the other pad to its own
+ELBOW = 0.85
+RELIEF = 1.46  # see layout.build.radii: 2 × 0.726, the narrowest trench end a fab's DRC accepts, in trenches
+STUB = 5.0  # a root stub reaches w + this many fillet radii past its pad face: room for the fillets  # where each arm's elbow sits on the line from the other pad to its own
 
 
 def _bar(a, b, width: float, tol: float) -> Polygon:
     return shapely.geometry.LineString([a, b]).buffer(width / 2, quad_segs=max(4, arc_segments(width / 2, math.pi / 2, tol)))
 
 
-def build(h: Hinge, required_rotation_rad: float, tol: float) -> HingeParts:
+def _angles(bounds: list[float], radius: float, tol: float) -> np.ndarray:
+    """One angular grid through every given angle, each stretch fine enough for tol."""
+    out = [np.array([bounds[0]])]
+    for a0, a1 in zip(bounds, bounds[1:]):
+        n = arc_segments(radius, a1 - a0, tol)
+        out.append(np.linspace(a0, a1, n + 1)[1:])
+    return np.concatenate(out)
+
+
+def _beam_polygons(O, R, w, phi_a, phi_b, s, setback, overlap, stub, fillet, tol):
+    """The flexible beam (face to face), the drawn beam (reaching `overlap` into each pad), the two
+    root stubs and the angular grid of their vertices: one set of vertices, through the points where
+    the fillets touch the edges, so that beam, stubs and fillets share their edges exactly."""
+    d_set, d_ov, d_st = setback / R, overlap / R, stub / R
+    a = [phi_a - s * (d_set + d_ov), phi_a - s * d_set, phi_a - s * d_set + s * d_st,
+         phi_b + s * d_set - s * d_st, phi_b + s * d_set, phi_b + s * (d_set + d_ov)]
+    touch = [math.asin(fillet / (R + w / 2 + fillet)), math.asin(fillet / (R - w / 2 - fillet))] if fillet > 0 else []
+    extra = [a[1] + s * d for d in touch] + [a[4] - s * d for d in touch]
+    t = _angles(sorted(a + extra), R + w / 2, tol)
+    idx = [int(np.argmin(abs(t - v))) for v in a]
+    if s < 0:
+        idx = idx[::-1]
+    out_pts = O + (R + w / 2) * np.c_[np.cos(t), np.sin(t)]
+    in_pts = O + (R - w / 2) * np.c_[np.cos(t), np.sin(t)]
+    band = lambda i, j: Polygon(np.vstack([out_pts[i:j + 1], in_pts[i:j + 1][::-1]]))  # noqa: E731
+    stubs = (band(idx[0], idx[2]), band(idx[3], idx[5]))
+    if s < 0:
+        stubs = stubs[::-1]
+    return band(idx[1], idx[4]), band(idx[0], idx[5]), stubs, t
+
+
+def _fillet(O, r_edge: float, t: np.ndarray, phi_face: float, into: float, radius: float, outer: bool, tol: float) -> Polygon:
+    """The fillet of `radius` between a pad face (the radial line at phi_face) and the beam edge of
+    radius r_edge about O, on the side `into` (+1/-1: the direction of growing angle into the beam).
+    Its circle touches the face line and the edge circle (externally for the outer edge, internally
+    for the inner one); the region is bounded by the face, the beam edge's own vertices (the beam's
+    grid `t`, so the two share their edge) and the fillet arc."""
+    rho = r_edge + radius if outer else r_edge - radius
+    if rho <= radius:
+        return Polygon()
+    d = math.asin(radius / rho)
+    e = lambda a: np.array([math.cos(a), math.sin(a)])  # noqa: E731
+    P = O + rho * e(phi_face + into * d)
+    C, T, F = O + r_edge * e(phi_face), O + r_edge * e(phi_face + into * d), O + math.sqrt(rho ** 2 - radius ** 2) * e(phi_face)
+    lo, hi = sorted((phi_face, phi_face + into * d))
+    between = t[(t > lo + 1e-12) & (t < hi - 1e-12)]  # T's own angle is on the grid: the last of them
+    if into < 0:
+        between = between[::-1]
+    edge = O + r_edge * np.c_[np.cos(between), np.sin(between)]
+    if len(between) and abs(between[-1] - (phi_face + into * d)) < 1e-9:
+        edge = edge[:-1]  # T itself follows
+    a_t, a_f = math.atan2(*(T - P)[::-1]), math.atan2(*(F - P)[::-1])
+    sweep = (a_f - a_t + math.pi) % (2 * math.pi) - math.pi  # the short way round, past C's side
+    arc = arc_points(P, radius, a_t, a_t + sweep, min(tol, radius * (1 - math.cos(math.radians(ROUND_STEP_DEG) / 2))))
+    return shapely.make_valid(Polygon(np.vstack([C, edge, T, arc[1:-1], F])))
+
+
+def build(h: Hinge, required_rotation_rad: float, tol: float, fillet_um: float = 0.0) -> HingeParts:
+    """The hinge's parts. With `fillet_um`, the beam's roots get fillets of that radius (build.py adds
+    them) and each pad face moves out along the arc by the flexible length those fillets take
+    (fillet_shortening), so the drawn beam keeps the nominal arc's bending compliance and, the two
+    ends alike, its centre of elastic weights."""
     J, O, t, n, alpha, phi_a, phi_b = frame(h)
     R, w, g = h.beam.radius_um, h.beam.width_um, h.gap_um
     rp, ts, wp = h.pin_radius_um, h.socket_thickness_um, h.pad_width_um
     s = math.copysign(1.0, h.beam.sweep_deg)
-    beam = annular_sector(O, R - w / 2, R + w / 2, min(phi_a, phi_b), max(phi_a, phi_b), tol)
+    setback = fillet_shortening(fillet_um, w)
+    overlap = min(wp, g + wp) / 2  # how far the drawn beam reaches into each pad
+    beam, drawn_beam, (stub_a, stub_b), grid = _beam_polygons(O, R, w, phi_a, phi_b, s, setback, overlap,
+                                                              w + STUB * fillet_um, fillet_um, tol)
+    phi_a, phi_b = phi_a - s * setback / R, phi_b + s * setback / R  # the pad faces
     pad_len = g + wp
+    # the pad face leaves room beside each fillet for the pad's own rounded corner
+    w_face = max(wp, w + 2 * fillet_um + 2 * w) if fillet_um > 0 else wp
     # backward tangent at the start end, forward tangent past the other end
-    pad_a, att_a = _pad(O, R, w, wp, phi_a, s * np.array([math.sin(phi_a), -math.cos(phi_a)]), pad_len)
-    pad_b, att_b = _pad(O, R, w, wp, phi_b, s * np.array([-math.sin(phi_b), math.cos(phi_b)]), pad_len)
-    keep_off = beam.buffer(g, quad_segs=16)
+    pad_a, att_a = _pad(O, R, w, w_face, phi_a, s * np.array([math.sin(phi_a), -math.cos(phi_a)]), pad_len, wp)
+    pad_b, att_b = _pad(O, R, w, w_face, phi_b, s * np.array([-math.sin(phi_b), math.cos(phi_b)]), pad_len, wp)
+    fillets = [shapely.union_all([_fillet(O, R + side * w / 2, grid, phi, into, fillet_um, side > 0, tol) for side in (1, -1)])
+               if fillet_um > 0 else Polygon() for phi, into in ((phi_a, s), (phi_b, -s))]
+    faces = [O + R * np.array([math.cos(p), math.sin(p)]) for p in (phi_a, phi_b)]
+    keep_off = grow(shapely.union_all([beam, *fillets]), g, tol)
+    if fillet_um > 0:
+        # Reliefs: the trench that ends against a root (between the beam and a bar of its own link
+        # passing by) ends in an arc a fab's DRC measures across; widened to RELIEF × g about the
+        # root zone (fillets and the first stretch of beam) its end arcs are wide enough (layout.build.radii).
+        zones = [shapely.union_all([f, beam.intersection(disc(c, w / 2 + 3 * fillet_um, tol))]) for f, c in zip(fillets, faces)]
+        keep_off = shapely.union_all([keep_off, *(grow(z, RELIEF * g, tol) for z in zones)])
 
     # Each arm runs from the joint to an elbow on the line through the two pads' far ends, then
     # along that line to its pad: that line keeps the trench from the beam, and the elbows sit
@@ -125,7 +274,7 @@ def build(h: Hinge, required_rotation_rad: float, tol: float) -> HingeParts:
     r_s = rp + g
     window = required_rotation_rad + math.asin(min(1.0, (arm_half + g) / r_s))
     lo, hi = psi_a + window, psi_a + 2 * math.pi - window
-    socket = annular_sector(J, r_s, r_s + ts, lo, hi, tol) if hi > lo else Polygon()
+    socket = annular_sector(J, r_s, r_s + ts, lo, hi, tol, inner_outside=True) if hi > lo else Polygon()
     # the socket arm leaves the profile where it is nearest the socket's elbow
     psi_c = min(max(psi_a + (psi_b - psi_a) % (2 * math.pi), lo + ts / (2 * r_s)), hi - ts / (2 * r_s))
     chunk = disc(J + (r_s + ts / 2) * np.array([math.cos(psi_c), math.sin(psi_c)]), ts / 2, tol)
@@ -134,7 +283,7 @@ def build(h: Hinge, required_rotation_rad: float, tol: float) -> HingeParts:
     if hi <= lo:
         defects.append(f"no room for the concave profile: the window for ±{math.degrees(required_rotation_rad):.1f}° takes the whole circle")
     raw_sock = shapely.union_all([socket, arm_b])
-    sock = raw_sock.difference(keep_off).difference(pin.buffer(g, quad_segs=16)).union(pad_b)
+    sock = raw_sock.difference(keep_off).difference(grow(pin, g, tol)).union(pad_b)
     if pieces(sock) != 1:
         room = True
         defects.append("the concave profile is cut off from its pad by the trench around the beam or the pin")
@@ -150,9 +299,12 @@ def build(h: Hinge, required_rotation_rad: float, tol: float) -> HingeParts:
     end = (g + wp) / R  # pads reach this far (rad) along the beam from each end
     lo_b, hi_b = min(phi_a, phi_b) + end, max(phi_a, phi_b) - end
     core = annular_sector(O, R - w / 2, R + w / 2, lo_b, hi_b, tol) if hi_b > lo_b else Polygon()
+    roots = tuple(Root(link, stub, tuple(face), fil) for link, stub, face, fil in
+                  zip(h.beam_link, (stub_a, stub_b), faces, fillets))
     return HingeParts(beam=beam, pin_side=pin, socket_side=sock, core=core,
                       attach={h.pin_link: tuple(att_a), h.socket_link: tuple(att_b)}, defects=tuple(defects),
-                      needs_room=room)
+                      needs_room=room, drawn_beam=drawn_beam, roots=roots, setback_um=setback,
+                      keep_off=keep_off)
 
 
 def largest_piece(geom) -> Polygon:

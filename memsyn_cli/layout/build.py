@@ -10,6 +10,7 @@ overlapping at any configuration of the motion (each body moved rigidly with its
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -30,8 +31,9 @@ MARKER_RADIUS_UM = 2.0
 @dataclass(frozen=True)
 class Drawn:
     bodies: dict[str, Polygon]  # link name -> rigid body
-    beams: dict[str, Polygon]  # joint name -> flexible beam
+    beams: dict[str, Polygon]  # joint name -> beam as drawn (reaching into its pads)
     checks: list[Check]
+    flexible: dict[str, Polygon] = dataclasses.field(default_factory=dict)  # joint -> beam face to face
 
     @property
     def fits(self) -> bool:
@@ -50,11 +52,44 @@ def _bars(points: list[np.ndarray], width: float, tol: float):
     return [LineString([a, b]).buffer(width / 2, quad_segs=quad) for a, b in segs]
 
 
+SQRT2 = math.sqrt(2.0)
+
+
+def radii(trench: float, min_line: float, tol: float) -> tuple[float, float, float]:
+    """(closing, opening, root fillet) radii of the clean-up. A fab's edge-pair DRC (KLayout's
+    Euclidian metric) checks every two edges that make less than 90° with each other, and measures
+    between their nearest points: across a rounded corner whose arc turns by more than 90°, drawn
+    with chords of step δ, that is 2 r sin(45° - δ/2). So re-entrant roundings need at least
+    trench / (2 sin(45° - δ/2)), convex ones min line / (2 sin(45° - δ/2)): 0.726 × at δ = 3° (a hair
+    more, and the arc tolerance). The
+    beam roots turn by 90° only: their fillets take the smallest radius the process names,
+    half the minimum line (issue 11)."""
+    k = (1 + 1e-3) / (2 * math.sin(math.radians(45 - geometry.ROUND_STEP_DEG / 2)))
+    r_close = trench * k + 2 * tol
+    return r_close, min_line * k + 2 * tol, max(min_line / 2, r_close)
+
+
+def clean(body, trench: float, min_line: float, tol: float):
+    """A rigid body clean by construction: closing fills every slot between its own parts narrower
+    than √2 × the trench and rounds its re-entrant corners; opening then removes every sliver and
+    knife edge narrower than √2 × the minimum line and rounds its convex corners. Neither moves the
+    boundary toward anything at least a trench away (geometry.closing), so clearances stay."""
+    r_close, r_open, _ = radii(trench, min_line, tol)
+    return geometry.opening(geometry.closing(body, r_close, tol), r_open, tol)
+
+
+def filleted(body, roots):
+    """The body with its beams' root stubs (the beam's own vertices: the body overlaps each beam, so
+    the two merge into one) and the fillets where each beam leaves its pad face."""
+    return shapely.make_valid(shapely.union_all([body, *(r.stub for r in roots), *(r.fillets for r in roots)]))
+
+
 def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_line: float) -> Drawn:
     """The rigid bodies and beams of the device, and the checks that judge them as drawn."""
-    parts = {h.joint: geometry.build(h, math.radians(h.required_range_deg), tol) for h in hinges}
+    fillet = radii(trench, min_line, tol)[2]
+    parts = {h.joint: geometry.build(h, math.radians(h.required_range_deg), tol, fillet) for h in hinges}
     by_joint = {h.joint: h for h in hinges}
-    guard = {j: p.beam.buffer(by_joint[j].gap_um, quad_segs=16) for j, p in parts.items()}
+    guard = {j: p.keep_off for j, p in parts.items()}
     keep_off = shapely.union_all(list(guard.values()))
     # a hinge's own parts already keep the trench from its own beam; here from every other beam
     others = {j: shapely.union_all([b for k, b in guard.items() if k != j]) for j in parts}
@@ -78,6 +113,9 @@ def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_li
                       for n, p in zip(link.points, pts)]  # a route: the arm bent around a swept area
         raw = shapely.union_all(own + extra)
         body = shapely.make_valid(raw.difference(keep_off).union(shapely.union_all(own)) if extra else raw)
+        body = clean(body, trench, min_line, tol)
+        roots = [r for j in link.joints if j in parts for r in parts[j].roots if r.link == name]
+        body = filleted(body, roots)
         if geometry.pieces(body) != 1:
             checks.append(check("link-body", False, f"link {name} is cut in {geometry.pieces(body)} pieces by the "
                                 "trenches around the hinges: the link is too short for its hinges", name))
@@ -86,7 +124,7 @@ def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_li
     checks += _clearance(bodies, parts, by_joint, trench, tol)
     checks.append(_min_line(bodies, parts, min_line, tol))
     checks += _motion(prb, bodies)
-    return Drawn(bodies, {j: p.beam for j, p in parts.items()}, checks)
+    return Drawn(bodies, {j: p.drawn_beam for j, p in parts.items()}, checks, {j: p.beam for j, p in parts.items()})
 
 
 def _clearance(bodies, parts, by_joint, g, tol) -> list[Check]:
@@ -101,7 +139,8 @@ def _clearance(bodies, parts, by_joint, g, tol) -> list[Check]:
     for j, p in parts.items():
         own = set(by_joint[j].beam_link)
         for name, body in bodies.items():
-            d = (p.core if name in own else p.beam).distance(body)  # its own links meet it at its ends only
+            # its own links meet it at its ends only (their root stubs are the beam's own vertices)
+            d = p.core.distance(body.difference(p.drawn_beam)) if name in own else p.beam.distance(body)
             if d < worst:
                 worst, where = d, f"beam {j}–{name}"
         for k, q in parts.items():
@@ -174,7 +213,8 @@ def to_layout(prb: PrbLinkage, drawn: Drawn, lspec) -> Layout:
     anchor = [(f"link:{n}", drawn.bodies[n]) for n in ground]
     marker = [(f"point:{n}", geometry.disc(p, MARKER_RADIUS_UM, lspec.arc_tolerance_um)) for n, p in prb.points_um.items()]
     polys = {"device": device, "anchor": anchor, "marker": marker}
-    layers = {name: LayerData(layer=spec.layer, datatype=spec.datatype, polygons=[_poly(p, tag) for tag, p in polys.get(name, [])])
+    layers = {name: LayerData(layer=spec.layer, datatype=spec.datatype,
+                              polygons=[q for tag, p in polys.get(name, []) for q in _polys(p, tag)])
               for name, spec in lspec.layers.items()}
     allg = shapely.union_all([p for _, p in device])
     return Layout(layers=layers,
@@ -190,10 +230,19 @@ def _snap(coords) -> list[tuple[float, float]]:
     return [(round(x, digits), round(y, digits)) for x, y in np.asarray(coords)[:-1]]
 
 
-def _poly(p: Polygon, tag: str) -> PolygonData:
-    ext = _snap(p.exterior.coords)
-    holes = [_snap(r.coords) for r in p.interiors]
-    return PolygonData(exterior=ext, holes=holes, tag=tag)
+TIDY_UM = 1.5e-3  # snapped vertices nearer than this to the line through their neighbours are dropped
+
+
+def _polys(p, tag: str) -> list[PolygonData]:
+    """A polygon on the 1 nm grid, kept valid and free of micro-jogs: vertices a fraction of a
+    nanometre off a straight run are dropped (the buffers of the clean-up leave clusters of them),
+    GEOS's precision reducer snaps the rest and removes what collapses, and a Douglas–Peucker pass
+    of 1.5 nm drops the 1-2 nm edges that rounding leaves (a fab's edge-pair DRC takes such an edge,
+    pointing anywhere, for a corner); what remains are original vertices, on the grid."""
+    snapped = shapely.simplify(shapely.set_precision(shapely.simplify(p, GRID_UM / 2), GRID_UM), TIDY_UM)
+    pieces = [g for g in getattr(snapped, "geoms", [snapped]) if isinstance(g, Polygon) and not g.is_empty]
+    return [PolygonData(exterior=_snap(q.exterior.coords), holes=[_snap(r.coords) for r in q.interiors], tag=tag)
+            for q in (shapely.geometry.polygon.orient(g) for g in pieces)]
 
 
 GDS_LIMIT_UM = 2.1e6  # GDSII coordinates are 32-bit integers of the 1 nm database unit

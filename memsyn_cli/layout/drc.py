@@ -1,0 +1,505 @@
+"""memsyn's own design-rule check, on the polygons as written, merged per layer as a fab's DRC does.
+
+Rules (values from the process, DESIGN.md §5; `rules_for`):
+- polygon rules on every written polygon: `validity` (closed, simple, no repeated vertex),
+  `vertices` (at most 4000 per GDS boundary, holes counted as keyholes), `grid` (every vertex on
+  the 1 nm database grid);
+- on the merged silicon (device ∪ anchor): `width` (min line), `space` (min trench between two
+  bodies), `notch` (min trench between two parts of one body), `acute-angle` (a corner under 90°,
+  on the silicon or on the trench side), `min-area`, `min-hole`, `aspect-ratio` (every opening the
+  etch must clear, trenches and release holes alike, at most the process's achievable depth/width)
+  and `connectivity` (one silicon body; with the design's tags, every link reaches the anchor only
+  through hinges).
+
+Width, space and notch follow the edge-pair definition of KLayout's Euclidian metric (so that
+`memsyn verify` can compare like with like): two edges are checked when they make less than 90°
+with each other (antiparallel trench walls make 0°) and each lies, at least in part, in front of
+the other (inside the silicon for width, outside for space); their distance is the distance of the
+nearest points. A check passes at limit - grace, the grace being the arc chord tolerance + 1 nm.
+Adjacent edges (a corner) are the `acute-angle` rule; KLayout reports them as width or space at
+distance 0. Candidate pairs come from one STRtree query (shapely 2, vectorised).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon
+
+MAX_VERTICES = 4000  # per GDS boundary: readers that take the record length as signed break above 4095
+GRID_UM = 1e-3
+SILICON = ("device", "anchor")  # the layers whose union is the silicon that stays
+
+
+@dataclass(frozen=True)
+class Rules:
+    min_line_um: float
+    min_trench_um: float
+    grace_um: float  # arc chord tolerance + 1 nm
+    depth_um: float  # what the etch must clear (the device layer on SOI)
+    max_aspect: float  # the etch's achievable depth / opening
+    min_area_um2: float
+    min_hole_um2: float
+    max_vertices: int = MAX_VERTICES
+    grid_um: float = GRID_UM
+
+
+ETCH_ASPECT = {"rie": 5.0, "drie": 10.0, "soi": 10.0}  # as ProcessSpec.trench_um assumes
+
+
+def rules_for(process, arc_tolerance_um: float) -> Rules:
+    """The rules of a process (spec.material.ProcessSpec) and a layout's arc tolerance."""
+    depth = getattr(process, "device_um", None) or process.depth_um
+    aspect = process.aspect_ratio or ETCH_ASPECT[process.etch]
+    g, w = process.trench_um, process.min_line_um
+    return Rules(min_line_um=w, min_trench_um=g, grace_um=arc_tolerance_um + 1e-3, depth_um=depth, max_aspect=aspect,
+                 min_area_um2=w * w, min_hole_um2=g * g)
+
+
+@dataclass(frozen=True)
+class Violation:
+    rule: str
+    value: float
+    limit: float
+    x: float
+    y: float
+    detail: str = ""
+
+    def line(self) -> str:
+        unit = "µm²" if self.rule in ("min-area", "min-hole") else "°" if self.rule == "acute-angle" else \
+            "" if self.rule in ("vertices", "connectivity", "validity", "aspect-ratio") else "µm"
+        what = f"{self.value:.4g}{unit} (limit {self.limit:.4g}{unit})" if self.rule not in ("validity",) else ""
+        return f"{self.rule} at ({self.x:.3f}, {self.y:.3f}) µm: {what}{'; ' if what and self.detail else ''}{self.detail}"
+
+
+@dataclass(frozen=True)
+class Report:
+    violations: list[Violation]
+    bodies: int  # merged silicon bodies
+    polygons: int
+    vertices: int
+    rules: Rules
+    checked: list[str] = field(default_factory=list)  # rules that ran
+
+    @property
+    def passed(self) -> bool:
+        return not self.violations
+
+
+# ---------------------------------------------------------------- polygon rules (as written)
+
+def outline_vertices(exterior: np.ndarray, holes: list[np.ndarray]) -> int:
+    """Vertices of the GDS boundary a polygon becomes: each hole joins by a keyhole (2 more)."""
+    return len(exterior) + sum(len(h) + 2 for h in holes)
+
+
+def polygon_rules(exterior, holes, rules: Rules, where: str) -> list[Violation]:
+    out = []
+    rings = [np.asarray(exterior, float)] + [np.asarray(h, float) for h in holes]
+    ext = rings[0]
+    x0, y0 = (float(ext[0][0]), float(ext[0][1])) if len(ext) else (0.0, 0.0)
+    n = outline_vertices(rings[0], rings[1:])
+    if n > rules.max_vertices:
+        out.append(Violation("vertices", n, rules.max_vertices, x0, y0, f"{where}: split it"))
+    for r in rings:
+        q = r / rules.grid_um
+        off = np.abs(q - np.round(q)) > 1e-6
+        if off.any():
+            k = int(np.argmax(off.any(axis=1)))
+            out.append(Violation("grid", float(np.max(np.abs(q - np.round(q))) * rules.grid_um), 0.0,
+                                 float(r[k][0]), float(r[k][1]), f"{where}: vertex off the {rules.grid_um * 1e3:g} nm grid"))
+            break
+    for r in rings:
+        if len(r) < 3:
+            out.append(Violation("validity", 0, 0, x0, y0, f"{where}: a ring of {len(r)} vertices is not closed"))
+            return out
+        same = np.all(r == np.roll(r, -1, axis=0), axis=1)
+        if same.any():
+            k = int(np.argmax(same))
+            out.append(Violation("validity", 0, 0, float(r[k][0]), float(r[k][1]), f"{where}: repeated vertex"))
+            return out
+    poly = Polygon(rings[0], rings[1:])
+    if not poly.is_valid:
+        reason = shapely.is_valid_reason(poly)
+        xy = [float(v) for v in reason[reason.find("[") + 1:reason.find("]")].split()] if "[" in reason else [x0, y0]
+        out.append(Violation("validity", 0, 0, xy[0], xy[-1], f"{where}: {reason.split('[')[0].strip().lower()}"))
+    return out
+
+
+# ---------------------------------------------------------------- merged silicon
+
+def merge(polygons) -> list[Polygon]:
+    """The union of the polygons, as a list of bodies (exterior counter-clockwise, holes clockwise)."""
+    u = shapely.union_all(np.asarray([p for p in polygons if not p.is_empty], dtype=object))
+    parts = [g for g in getattr(u, "geoms", [u]) if isinstance(g, Polygon) and not g.is_empty]
+    return [shapely.geometry.polygon.orient(p) for p in parts]
+
+
+def _edges(bodies: list[Polygon]):
+    """Every edge of the bodies: start, end, body index, and whether it is the first/last of its ring
+    (for adjacency)."""
+    starts, ends, owner, nxt = [], [], [], []
+    base = 0
+    for b, p in enumerate(bodies):
+        for ring in [p.exterior, *p.interiors]:
+            c = np.asarray(ring.coords)[:-1]
+            m = len(c)
+            starts.append(c)
+            ends.append(np.roll(c, -1, axis=0))
+            owner.append(np.full(m, b))
+            nxt.append(base + (np.arange(m) + 1) % m)
+            base += m
+    if not starts:
+        z = np.zeros((0, 2))
+        return z, z, np.zeros(0, int), np.zeros(0, int)
+    return np.vstack(starts), np.vstack(ends), np.concatenate(owner), np.concatenate(nxt)
+
+
+def _front(p0, d, q):
+    """Signed distance of points q to the left of the edges p0 + t d (unit d): > 0 in front for the
+    interior (the silicon lies to the left of every edge)."""
+    return d[:, 0] * (q[:, 1] - p0[:, 1]) - d[:, 1] * (q[:, 0] - p0[:, 0])
+
+
+def _point_segment(p, a, b):
+    d = b - a
+    L2 = np.einsum("ij,ij->i", d, d)
+    t = np.clip(np.einsum("ij,ij->i", p - a, d) / np.where(L2 > 0, L2, 1), 0, 1)
+    q = a + t[:, None] * d
+    return np.hypot(*(p - q).T), q
+
+
+def _segment_distance(a1, b1, a2, b2):
+    """Distance of segments (vectorised) and the midpoint of their nearest points."""
+    cands = [(_point_segment(a1, a2, b2), a1), (_point_segment(b1, a2, b2), b1),
+             (_point_segment(a2, a1, b1), a2), (_point_segment(b2, a1, b1), b2)]
+    dist = np.stack([c[0][0] for c in cands])
+    k = np.argmin(dist, axis=0)
+    r = np.arange(len(a1))
+    near_q = np.stack([c[0][1] for c in cands])[k, r]
+    near_p = np.stack([c[1] for c in cands])[k, r]
+    d = dist[k, r]
+    cr = lambda o, p, q: (p[:, 0] - o[:, 0]) * (q[:, 1] - o[:, 1]) - (p[:, 1] - o[:, 1]) * (q[:, 0] - o[:, 0])  # noqa: E731
+    cross = (np.sign(cr(a1, b1, a2)) * np.sign(cr(a1, b1, b2)) < 0) & (np.sign(cr(a2, b2, a1)) * np.sign(cr(a2, b2, b1)) < 0)
+    d = np.where(cross, 0.0, d)
+    return d, (near_p + near_q) / 2
+
+
+BUCKETS = 8  # edge directions in 45° sectors: only sectors more than 90° apart can hold a checked pair
+CHUNK = 2_000_000  # candidate pairs filtered at a time
+
+
+def edge_pairs(bodies: list[Polygon], distance: float):
+    """Pairs of non-adjacent edges nearer than `distance` that make less than 90° with each other
+    and face each other: (i, j, dist, inside, xy) with `inside` True for a pair facing across silicon
+    (width), False across a trench (space/notch), xy the midpoint of their nearest points; and the
+    bodies' edges (a, b, owner). Candidates come from STRtree box queries between direction sectors
+    more than 90° apart (neighbours along one smooth outline never are), filtered with numpy."""
+    a, b, owner, nxt = _edges(bodies)
+    empty = (np.zeros(0, int), np.zeros(0, int), np.zeros(0), np.zeros(0, bool), np.zeros((0, 2)))
+    if len(a) == 0:
+        return empty, (a, b, owner)
+    d = b - a
+    ln = np.hypot(d[:, 0], d[:, 1])
+    u = d / np.where(ln > 0, ln, 1)[:, None]
+    sector = (np.floor((np.arctan2(u[:, 1], u[:, 0]) + math.pi) / (2 * math.pi / BUCKETS)).astype(int)) % BUCKETS
+    lo, hi = np.minimum(a, b), np.maximum(a, b)
+    boxes = shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
+    grown = shapely.box(lo[:, 0] - distance, lo[:, 1] - distance, hi[:, 0] + distance, hi[:, 1] + distance)
+    members = [np.nonzero(sector == k)[0] for k in range(BUCKETS)]
+    trees = [shapely.STRtree(boxes[m]) if len(m) else None for m in members]
+    out = [[] for _ in range(5)]
+    for k in range(BUCKETS):
+        for dk in range(2, BUCKETS // 2 + 1):  # sectors 2..4 ahead: each unordered pair of sectors once
+            kk = (k + dk) % BUCKETS
+            if dk == BUCKETS // 2 and kk < k or trees[kk] is None or not len(members[k]):
+                continue
+            qi, qj = trees[kk].query(grown[members[k]])
+            for s0 in range(0, len(qi), CHUNK):
+                i, j = members[k][qi[s0:s0 + CHUNK]], members[kk][qj[s0:s0 + CHUNK]]
+                _filter(i, j, a, b, u, nxt, distance, out)
+    if not out[0]:
+        return empty, (a, b, owner)
+    return tuple(np.concatenate(x) for x in out), (a, b, owner)
+
+
+def _filter(i, j, a, b, u, nxt, distance, out) -> None:
+    keep = (nxt[i] != j) & (nxt[j] != i) & (np.einsum("ij,ij->i", u[i], u[j]) < -1e-12)
+    i, j = i[keep], j[keep]
+    # each edge in front of the other, at least in part: one end of it strictly to one side
+    fi = np.c_[_front(a[i], u[i], a[j]), _front(a[i], u[i], b[j])]
+    fj = np.c_[_front(a[j], u[j], a[i]), _front(a[j], u[j], b[i])]
+    eps = 1e-9
+    inside = (fi.max(1) > eps) & (fj.max(1) > eps)
+    outside = (fi.min(1) < -eps) & (fj.min(1) < -eps)
+    keep = inside | outside
+    i, j, inside = i[keep], j[keep], inside[keep] & ~outside[keep]
+    dist, xy = _segment_distance(a[i], b[i], a[j], b[j])
+    keep = dist < distance
+    for lst, v in zip(out, (i[keep], j[keep], dist[keep], inside[keep], xy[keep])):
+        lst.append(v)
+
+
+def _cluster(rule: str, values, limit: float, xy, detail: str, cell: float) -> list[Violation]:
+    """One violation per neighbourhood (cells of `cell` µm): its worst value and where it is."""
+    if len(values) == 0:
+        return []
+    key = np.floor(xy / max(cell, 1e-6)).astype(np.int64)
+    order = np.lexsort((values, key[:, 1], key[:, 0]))
+    out, seen = [], set()
+    for k in order:
+        kk = (int(key[k, 0]), int(key[k, 1]))
+        if kk in seen:
+            continue
+        seen.add(kk)
+        out.append(Violation(rule, float(values[k]), limit, float(xy[k, 0]), float(xy[k, 1]), detail))
+    return out
+
+
+def _acute(bodies: list[Polygon]):
+    """Corners under 90°: (angle_deg, x, y, on_silicon) for every such vertex."""
+    out = []
+    for p in bodies:
+        for ring in [p.exterior, *p.interiors]:
+            c = np.asarray(ring.coords)[:-1]
+            e_in = c - np.roll(c, 1, axis=0)
+            e_out = np.roll(c, -1, axis=0) - c
+            cross = e_in[:, 0] * e_out[:, 1] - e_in[:, 1] * e_out[:, 0]
+            dot = np.einsum("ij,ij->i", e_in, e_out)
+            turn = np.degrees(np.arctan2(cross, dot))  # > 0: a convex corner (the silicon on the left)
+            angle = 180 - np.abs(turn)  # the corner's angle on the side it is sharp on
+            for k in np.nonzero(angle < 90 - 1e-9)[0]:
+                out.append((float(angle[k]), float(c[k, 0]), float(c[k, 1]), bool(turn[k] > 0)))
+    return out
+
+
+def silicon_rules(bodies: list[Polygon], rules: Rules) -> list[Violation]:
+    out: list[Violation] = []
+    g = rules.min_trench_um - rules.grace_um
+    w = rules.min_line_um - rules.grace_um
+    open_min = rules.depth_um / rules.max_aspect - rules.grace_um  # the narrowest opening the etch clears
+    reach = max(g, w, open_min)
+    (i, j, dist, inside, xy), (a, b, owner) = edge_pairs(bodies, reach)
+    same = owner[i] == owner[j]
+    for rule, mask, limit in (("width", inside & (dist < w), rules.min_line_um),
+                              ("notch", ~inside & same & (dist < g), rules.min_trench_um),
+                              ("space", ~inside & ~same & (dist < g), rules.min_trench_um)):
+        out += _cluster(rule, dist[mask], limit, xy[mask], "", limit)
+    if rules.depth_um / rules.max_aspect > rules.min_trench_um + 1e-12:  # the trench rule alone would let these by
+        m = ~inside & (dist < open_min)
+        ratio = rules.depth_um / np.maximum(dist[m], 1e-9)
+        out += _cluster("aspect-ratio", ratio, rules.max_aspect, xy[m],
+                        f"{rules.depth_um:g} µm deep: the etch clears {rules.max_aspect:g}:1", rules.min_trench_um)
+    for ang, x, y, convex in _acute(bodies):
+        out.append(Violation("acute-angle", ang, 90.0, x, y, "silicon corner" if convex else "trench corner"))
+    for p in bodies:
+        if p.area < rules.min_area_um2:
+            c = p.representative_point()
+            out.append(Violation("min-area", p.area, rules.min_area_um2, c.x, c.y))
+        for h in p.interiors:
+            hp = Polygon(h)
+            if hp.area < rules.min_hole_um2:
+                c = hp.representative_point()
+                out.append(Violation("min-hole", hp.area, rules.min_hole_um2, c.x, c.y))
+    return out
+
+
+def check(layers: dict[str, list[tuple[np.ndarray, list[np.ndarray], str]]], rules: Rules,
+          bodies_expected: int | None = 1, links: dict | None = None) -> Report:
+    """DRC of layers {name: [(exterior, holes, tag)]}. `bodies_expected` merged silicon bodies (None:
+    not checked); `links` (optional: {tag: polygon} of link bodies and beams) adds the hinge
+    connectivity rule."""
+    out: list[Violation] = []
+    polys, nverts = [], 0
+    count = 0
+    for name, items in layers.items():
+        for k, (ext, holes, tag) in enumerate(items):
+            count += 1
+            nverts += len(ext) + sum(len(h) for h in holes)
+            out += polygon_rules(ext, holes, rules, f"{name}/{tag or k}")
+            if name in SILICON and len(ext) >= 3:
+                p = Polygon(ext, holes)
+                polys.append(p if p.is_valid else shapely.make_valid(p))
+    bodies = merge(polys)
+    out += silicon_rules(bodies, rules)
+    if bodies_expected is not None and len(bodies) != bodies_expected:
+        for p in bodies[1:] if bodies_expected == 1 else bodies:
+            c = p.representative_point()
+            out.append(Violation("connectivity", len(bodies), bodies_expected, c.x, c.y,
+                                 f"the silicon is {len(bodies)} bodies, not {bodies_expected}: a monolithic device is one"))
+    if links:
+        out += hinge_connectivity(links)
+    return Report(out, len(bodies), count, nverts, rules,
+                  ["validity", "vertices", "grid", "width", "space", "notch", "acute-angle", "min-area", "min-hole",
+                   "aspect-ratio", "connectivity"])
+
+
+def hinge_connectivity(tagged: dict[str, Polygon]) -> list[Violation]:
+    """Every link reaches the others only through hinges: the silicon less the flexible part of every
+    beam (the beam not covered by a link) falls into one piece per link, and the beams join those
+    pieces into one tree-connected device. `tagged`: {"link:<name>": polygon, "beam:<joint>": polygon}."""
+    links = {t: p for t, p in tagged.items() if t.startswith("link:")}
+    beams = {t: p for t, p in tagged.items() if t.startswith("beam:")}
+    if not links:
+        return []
+    rigid = shapely.union_all(list(links.values()))
+    flex = {t: b.difference(rigid) for t, b in beams.items()}
+    cut = shapely.union_all([f.buffer(1e-3) for f in flex.values()]) if flex else Polygon()
+    pieces = merge([shapely.union_all([rigid, *beams.values()]).difference(cut)])
+    pieces = [p for p in pieces if p.area > 1e-3]
+    out = []
+    owner = {}
+    for p in pieces:
+        inside = [t for t, q in links.items() if p.intersection(q).area > 1e-6]
+        if len(inside) > 1:
+            c = p.representative_point()
+            out.append(Violation("connectivity", len(inside), 1, c.x, c.y,
+                                 f"{' and '.join(sorted(t[5:] for t in inside))} are joined other than through a hinge"))
+        for t in inside:
+            owner[t] = p
+    # the beams join the links: a graph over links, one component
+    adj = {t: set() for t in links}
+    for t, f in flex.items():
+        ends = [l for l, q in links.items() if f.distance(q) < 1e-2]
+        for x in ends:
+            adj[x].update(e for e in ends if e != x)
+    seen, stack = set(), [next(iter(links))]
+    while stack:
+        n = stack.pop()
+        if n not in seen:
+            seen.add(n)
+            stack += list(adj[n] - seen)
+    for t in set(links) - seen:
+        c = links[t].representative_point()
+        out.append(Violation("connectivity", 0, 1, c.x, c.y, f"{t[5:]} reaches no other link through a hinge"))
+    return out
+
+
+# ---------------------------------------------------------------- inputs and outputs
+
+def layers_of_layout(layout) -> dict:
+    return {name: [(np.asarray(p.exterior, float), [np.asarray(h, float) for h in p.holes], p.tag) for p in layer.polygons]
+            for name, layer in layout.layers.items()}
+
+
+def tagged_of_layout(layout) -> dict[str, Polygon]:
+    return {p.tag: Polygon(p.exterior, p.holes) for p in layout.layers["device"].polygons if p.tag} \
+        if "device" in layout.layers else {}
+
+
+def layers_of_gds(path, layer_map: dict[str, tuple[int, int]]) -> dict:
+    """A GDS file's polygons by layer name (flattened; boundaries only; unnamed layers ignored)."""
+    import gdstk
+
+    lib = gdstk.read_gds(str(path))
+    tops = lib.top_level()
+    by_num = {v: k for k, v in layer_map.items()}
+    out: dict[str, list] = {k: [] for k in layer_map}
+    for cell in tops:
+        for poly in cell.get_polygons(apply_repetitions=True, include_paths=True):
+            name = by_num.get((poly.layer, poly.datatype))
+            if name is not None:
+                out[name].append((np.asarray(poly.points, float), [], ""))
+    return out
+
+
+def check_layout(layout, process, arc_tolerance_um: float) -> Report:
+    rules = rules_for(process, arc_tolerance_um)
+    return check(layers_of_layout(layout), rules, 1, tagged_of_layout(layout))
+
+
+def checks(report: Report) -> list:
+    """The DRC as design checks: one per rule that ran, failed with each violation's rule, value
+    and location."""
+    from memsyn_cli.checks import check as mk
+
+    by_rule: dict[str, list[Violation]] = {}
+    for v in report.violations:
+        by_rule.setdefault(v.rule, []).append(v)
+    out = []
+    for rule in report.checked:
+        vs = by_rule.get(rule, [])
+        if vs:
+            more = f"; and {len(vs) - 5} more" if len(vs) > 5 else ""
+            out.append(mk(f"drc-{rule}", False, "; ".join(v.line() for v in vs[:5]) + more))
+        else:
+            out.append(mk(f"drc-{rule}", True, _passed_text(rule, report)))
+    return out
+
+
+def _passed_text(rule: str, r: Report) -> str:
+    R = r.rules
+    return {"width": f"no silicon narrower than {R.min_line_um:g} µm (grace {R.grace_um * 1e3:.0f} nm) on the merged layers",
+            "space": f"no trench between two bodies narrower than {R.min_trench_um:g} µm",
+            "notch": f"no trench inside one body narrower than {R.min_trench_um:g} µm",
+            "acute-angle": "no corner under 90°",
+            "min-area": f"no body under {R.min_area_um2:g} µm²",
+            "min-hole": f"no hole under {R.min_hole_um2:g} µm²",
+            "validity": f"{r.polygons} polygons closed, simple, without repeated vertices",
+            "vertices": f"every polygon at most {R.max_vertices} vertices as written",
+            "grid": f"every vertex on the {R.grid_um * 1e3:g} nm grid",
+            "aspect-ratio": f"every opening at most {R.max_aspect:g}:1 against the {R.depth_um:g} µm etch",
+            "connectivity": f"{r.bodies} silicon body; every link joined to the others through hinges only"}[rule]
+
+
+def marker_polygons(report: Report) -> list[np.ndarray]:
+    """One square marker per violation, centred on it, a minimum line wide (or its value, if larger)."""
+    s = max(report.rules.min_line_um, 1.0)
+    return [np.array([(v.x - s / 2, v.y - s / 2), (v.x + s / 2, v.y - s / 2), (v.x + s / 2, v.y + s / 2), (v.x - s / 2, v.y + s / 2)])
+            for v in report.violations]
+
+
+def _cat(rule: str) -> str:
+    return rule.replace("-", "_")  # KLayout's category paths take word characters
+
+
+def lyrdb(report: Report, top: str, source: str = "") -> str:
+    """The violations as a KLayout marker database (.lyrdb, XML): one category per rule."""
+    from xml.sax.saxutils import escape
+
+    rules = sorted({v.rule for v in report.violations} | set(report.checked))
+    lines = ['<?xml version="1.0" encoding="utf-8"?>', "<report-database>",
+             f" <description>memsyn DRC: {len(report.violations)} violations</description>",
+             f" <original-file>{escape(source)}</original-file>", " <generator>memsyn drc</generator>",
+             f" <top-cell>{escape(top)}</top-cell>", " <tags>", " </tags>", " <categories>"]
+    for r in rules:
+        lines += ["  <category>", f"   <name>{_cat(r)}</name>", f"   <description>{escape(_passed_text(r, report))}</description>",
+                  "   <categories>", "   </categories>", "  </category>"]
+    lines += [" </categories>", " <cells>", "  <cell>", f"   <name>{escape(top)}</name>", "   <variant/>",
+              "   <layout-name/>", "   <references>", "   </references>", "  </cell>", " </cells>", " <items>"]
+    for v, m in zip(report.violations, marker_polygons(report)):
+        pts = ";".join(f"{x:.3f},{y:.3f}" for x, y in m)
+        lines += ["  <item>", "   <tags/>", f"   <category>{_cat(v.rule)}</category>", f"   <cell>{escape(top)}</cell>",
+                  "   <visited>false</visited>", "   <multiplicity>1</multiplicity>", "   <comment/>", "   <image/>",
+                  "   <values>", f"    <value>polygon: ({pts})</value>",
+                  f"    <value>text: '{escape(v.line()).replace(chr(39), chr(34))}'</value>", "   </values>", "  </item>"]
+    lines += [" </items>", "</report-database>", ""]
+    return "\n".join(lines)
+
+
+def write_marked_gds(layers: dict, report: Report, layer_map: dict[str, tuple[int, int]], drc_layer: tuple[int, int],
+                     top: str, path) -> None:
+    """A copy of the layout with the violations drawn on the DRC layer."""
+    import datetime
+
+    import gdstk
+
+    lib = gdstk.Library(name="MEMSYN", unit=1e-6, precision=1e-9)
+    cell = lib.new_cell(top)
+    for name, items in layers.items():
+        ld = layer_map.get(name)
+        if ld is None:
+            continue
+        for ext, holes, _ in items:
+            polys = [gdstk.Polygon(ext, layer=ld[0], datatype=ld[1])]
+            if holes:
+                polys = gdstk.boolean(polys, [gdstk.Polygon(h) for h in holes], "not", precision=1e-3,
+                                      layer=ld[0], datatype=ld[1])
+            for p in polys:
+                cell.add(p)
+    for m in marker_polygons(report):
+        cell.add(gdstk.Polygon(m, layer=drc_layer[0], datatype=drc_layer[1]))
+    lib.write_gds(str(path), max_points=8190, timestamp=datetime.datetime(2000, 1, 1))

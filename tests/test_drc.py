@@ -1,0 +1,179 @@
+"""memsyn's DRC: each rule catches a seeded violation (and so goes red if forced to pass), clean
+geometry passes, and the edge-pair rules agree with KLayout's where it is installed."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+from shapely.geometry import Polygon, box
+
+from memsyn_cli.layout import drc
+
+RULES = drc.Rules(min_line_um=3.0, min_trench_um=5.0, grace_um=0.011, depth_um=50.0, max_aspect=10.0,
+                  min_area_um2=9.0, min_hole_um2=25.0)
+
+
+def layers(*polys, name="device"):
+    out = []
+    for p in polys:
+        p = shapely.geometry.polygon.orient(p) if isinstance(p, Polygon) else p
+        if isinstance(p, Polygon):
+            out.append((np.asarray(p.exterior.coords)[:-1], [np.asarray(r.coords)[:-1] for r in p.interiors], ""))
+        else:
+            out.append((np.asarray(p, float), [], ""))
+    return {name: out}
+
+
+def rules_hit(lay, rules=RULES, bodies=1):
+    return {v.rule for v in drc.check(lay, rules, bodies).violations}
+
+
+def test_clean_rectangle_passes():
+    r = drc.check(layers(box(0, 0, 100, 20)), RULES)
+    assert r.passed and r.bodies == 1
+
+
+def test_too_thin_beam():
+    r = drc.check(layers(box(0, 0, 100, 2.5)), RULES)
+    w = [v for v in r.violations if v.rule == "width"]
+    assert w and w[0].value == pytest.approx(2.5) and w[0].limit == 3.0
+    assert 0 <= w[0].x <= 100 and 0 <= w[0].y <= 2.5  # located on it
+
+
+def test_beam_at_the_minimum_passes_within_the_grace():
+    assert "width" not in rules_hit(layers(box(0, 0, 100, 3.0 - 0.005)))
+
+
+def test_too_narrow_slot_in_one_body_is_a_notch():
+    u = box(0, 0, 60, 40).difference(box(20, 10, 24, 50))  # a 4 µm slot, the body on both sides
+    hit = {v.rule: v for v in drc.check(layers(u), RULES).violations}
+    assert "notch" in hit and hit["notch"].value == pytest.approx(4.0)
+
+
+def test_touching_pair_is_space_and_two_bodies():
+    a, b = box(0, 0, 50, 20), box(50.0005, 0, 100, 20)  # butting 0.5 nm apart, like the old beam roots
+    r = drc.check(layers(a, b), RULES)
+    rules = {v.rule for v in r.violations}
+    assert {"space", "connectivity"} <= rules and r.bodies == 2
+
+
+def test_overlapping_pair_merges_into_one_body():
+    r = drc.check(layers(box(0, 0, 50, 20), box(49, 0, 100, 20)), RULES)
+    assert r.passed and r.bodies == 1
+
+
+def test_9000_vertex_polygon():
+    t = np.linspace(0, 2 * math.pi, 9000, endpoint=False)
+    ring = np.round(np.c_[500 * np.cos(t), 500 * np.sin(t)], 3)
+    assert "vertices" in rules_hit(layers(ring))
+
+
+def test_off_grid_vertex():
+    ring = np.array([(0, 0), (100, 0), (100, 20.0004), (0, 20)])
+    hit = [v for v in drc.check(layers(ring), RULES).violations if v.rule == "grid"]
+    assert hit and (hit[0].x, hit[0].y) == (100, 20.0004)
+
+
+def test_acute_corner():
+    tri = Polygon([(0, 0), (100, 0), (100, 100 * math.tan(math.radians(30)))])
+    hit = [v for v in drc.check(layers(tri), RULES).violations if v.rule == "acute-angle"]
+    assert hit and min(v.value for v in hit) == pytest.approx(30.0, abs=0.01)
+
+
+def test_acute_reentrant_wedge():
+    wedge = box(0, 0, 100, 100).difference(Polygon([(50, 50), (200, 50 + 150 * math.tan(math.radians(80))), (200, 50)]))
+    hit = [v for v in drc.check(layers(wedge), RULES).violations if v.rule == "acute-angle"]
+    assert any(v.detail == "trench corner" for v in hit)
+
+
+def test_min_area():
+    r = drc.check(layers(box(0, 0, 100, 20), box(200, 0, 202, 2)), RULES, None)
+    assert "min-area" in {v.rule for v in r.violations}
+
+
+def test_min_hole():
+    plate = box(0, 0, 100, 100).difference(box(50, 50, 52, 52))
+    assert "min-hole" in rules_hit(layers(plate))
+
+
+def test_self_intersecting_polygon():
+    bow = np.array([(0, 0), (100, 100), (100, 0), (0, 100)])
+    assert "validity" in rules_hit(layers(bow), bodies=None)
+
+
+def test_repeated_vertex():
+    ring = np.array([(0, 0), (100, 0), (100, 0), (100, 20), (0, 20)])
+    assert "validity" in rules_hit(layers(ring))
+
+
+def test_aspect_ratio_against_the_etch():
+    """A 6 µm slot passes a 5 µm trench rule, but not an etch that clears only 10:1 through 80 µm."""
+    u = box(0, 0, 60, 40).difference(box(20, 10, 26, 50))
+    deep = drc.Rules(**{**RULES.__dict__, "depth_um": 80.0})
+    hit = {v.rule: v for v in drc.check(layers(u), deep).violations}
+    assert set(hit) == {"aspect-ratio"} and hit["aspect-ratio"].value == pytest.approx(80 / 6)
+    assert drc.check(layers(u), RULES).passed
+
+
+def test_two_bodies_fail_connectivity():
+    r = drc.check(layers(box(0, 0, 50, 20), box(100, 0, 150, 20)), RULES)
+    assert {v.rule for v in r.violations} == {"connectivity"}
+
+
+def test_links_welded_other_than_through_a_hinge():
+    a, b = box(0, 0, 50, 50), box(60, 0, 110, 50)
+    beam = box(45, 40, 65, 43)  # a "beam" joining them, overlapping both
+    bridge = box(45, 0, 65, 10)  # and a rigid bridge as well
+    tagged = {"link:a": a.union(bridge), "link:b": b, "beam:J": beam}
+    out = drc.hinge_connectivity(tagged)
+    assert out and "joined other than through a hinge" in out[0].detail
+    assert not drc.hinge_connectivity({"link:a": a, "link:b": b, "beam:J": beam})
+
+
+def test_link_without_hinge():
+    out = drc.hinge_connectivity({"link:a": box(0, 0, 50, 50), "link:b": box(60, 0, 110, 50), "link:c": box(200, 0, 250, 50),
+                                  "beam:J": box(45, 40, 65, 43)})
+    assert any("reaches no other link" in v.detail for v in out)
+
+
+def test_u_slot_end_like_klayout():
+    """A slot exactly a trench wide with a semicircular end: KLayout's Euclidian metric measures
+    across the end arc (edges more than 90° apart) and flags it; so does memsyn."""
+    slot = shapely.geometry.LineString([(0, 0), (0, 60)]).buffer(2.5, quad_segs=64)
+    plate = box(-50, -50, 50, 50).difference(slot)
+    assert "notch" in rules_hit(layers(plate))
+
+
+def test_circle_hole_at_the_minimum_is_flagged_like_klayout():
+    t = np.linspace(0, 2 * math.pi, 400, endpoint=False)
+    plate = Polygon(box(-50, -50, 50, 50).exterior.coords, [np.c_[2.5 * np.cos(t), 2.5 * np.sin(t)]])
+    assert "notch" in rules_hit(layers(plate))
+
+
+def test_lyrdb_and_markers(tmp_path):
+    lay = layers(box(0, 0, 100, 2.5))
+    r = drc.check(lay, RULES)
+    text = drc.lyrdb(r, "TOP")
+    assert text.count("<item>") == len(r.violations) and "<category>width</category>" in text
+    drc.write_marked_gds(lay, r, {"device": (1, 0)}, (11, 0), "TOP", tmp_path / "drc.gds")
+    import gdstk
+
+    cell = gdstk.read_gds(str(tmp_path / "drc.gds")).top_level()[0]
+    assert sum(1 for p in cell.polygons if (p.layer, p.datatype) == (11, 0)) == len(r.violations)
+
+
+def test_agrees_with_klayout_on_seeded_shapes():
+    kdb = pytest.importorskip("klayout.db")
+    shapes = [box(0, 0, 100, 2.5), box(0, 0, 60, 40).difference(box(20, 10, 24, 50)),
+              box(0, 0, 100, 20), box(0, 0, 60, 40).difference(box(20, 10, 26, 50))]
+    for s in shapes:
+        r = drc.check(layers(s), RULES)
+        pts = [kdb.Point(round(x * 1000), round(y * 1000)) for x, y in list(s.exterior.coords)[:-1]]
+        reg = kdb.Region(kdb.Polygon(pts)).merged()
+        kw = reg.width_check(round((RULES.min_line_um - RULES.grace_um) * 1000)).count()
+        ks = reg.space_check(round((RULES.min_trench_um - RULES.grace_um) * 1000)).count()
+        assert bool(kw) == any(v.rule == "width" for v in r.violations)
+        assert bool(ks) == any(v.rule in ("space", "notch") for v in r.violations)
