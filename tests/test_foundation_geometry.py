@@ -147,19 +147,24 @@ def test_hinge_mechanics_closed_forms(platform_design):
 @pytest.mark.parametrize("which", ["platform_design", "arc_design"])
 def test_no_rigid_body_covers_any_beam(which, request):
     """Regression (independent audit): a rigid arm of one hinge once lay on the first 23 µm of the
-    next hinge's beam. Every beam must be wholly free: no link polygon overlaps it, so its free
-    part is the drawn arc and its area centroid stays on the joint."""
+    next hinge's beam. No link but the beam's own two overlaps it, and those only at its roots
+    (the overlap that makes the device one body, issue 11), alike at both ends: the free part is one
+    piece whose area centroid lies on the arc's axis of symmetry through the joint."""
     d = request.getfixturevalue(which)
     polys = d.layout.layers["device"].polygons
-    links = shapely.union_all([Polygon(p.exterior, p.holes) for p in polys if p.tag.startswith("link:")])
+    link = {p.tag[5:]: Polygon(p.exterior, p.holes) for p in polys if p.tag.startswith("link:")}
     for p in polys:
         if p.tag.startswith("beam:"):
             beam = Polygon(p.exterior)
-            # the end faces touch their pads; snapping to the 1 nm grid may leave slivers of ~1e-3 µm²
-            assert beam.intersection(links).area < 1e-5 * beam.area, p.tag
-            free = beam.difference(links)
             h = next(h for h in d.hinges if h.joint == p.tag[5:])
-            assert math.dist((free.centroid.x, free.centroid.y), h.joint_xy_um) < 0.1
+            for name, body in link.items():
+                if name not in h.beam_link:
+                    assert beam.intersection(body).area < 1e-5 * beam.area, (p.tag, name)
+            free = beam.difference(shapely.union_all(list(link.values())))
+            assert isinstance(free, Polygon), p.tag
+            O, J = np.asarray(h.beam.center_um), np.asarray(h.joint_xy_um)
+            n, v = (J - O) / np.linalg.norm(J - O), np.array([free.centroid.x, free.centroid.y]) - O
+            assert abs(n[0] * v[1] - n[1] * v[0]) < 0.1, p.tag
 
 
 def test_strain_sized_hinge_passes_its_own_range_check(cli, tmp_path):

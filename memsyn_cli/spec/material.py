@@ -29,12 +29,27 @@ class ProcessSpec(Strict):
     aspect_ratio: Positive | None = Field(None, ge=0.1, le=1000.0)  # default: rie 5, drie 10, soi 10
     min_trench_um: Positive | None = Field(None, ge=1e-3, le=1e4)  # default: depth / aspect ratio
     min_line_um: Positive = Field(3.0, ge=1e-3, le=1e4)  # narrowest silicon line (beam) the lithography and etch keep
+    # SOI release (etch: soi; DESIGN.md §5): depth_um is the device layer the etch goes through
+    box_um: Positive = Field(2.0, ge=0.05, le=100.0)  # buried oxide under the device layer
+    undercut_um: Positive = Field(5.0, ge=0.1, le=1000.0)  # lateral HF undercut of the release etch
+    release_hole_um: Positive | None = Field(None, ge=1e-3, le=1e3)  # square release hole side; default: the min trench
+    anchor_margin_um: Positive = Field(10.0, ge=0.0, le=1e4)  # oxide an anchor keeps after the undercut, across
 
     @model_validator(mode="after")
     def _consistent(self):
         if self.min_trench_um is not None and self.aspect_ratio is not None:
             raise ValueError("give min_trench_um or aspect_ratio, not both")
         return self
+
+    @property
+    def hole_um(self) -> float:
+        return self.release_hole_um or self.trench_um
+
+    @property
+    def hole_pitch_um(self) -> float:
+        """Square holes on a square grid: the farthest silicon from every hole is web/√2 away (the
+        middle of the web cross), so a web of √2·u (a hair less) releases in an undercut u."""
+        return self.hole_um + 2 ** 0.5 * self.undercut_um * 0.98
 
     @property
     def trench_um(self) -> float:

@@ -1,0 +1,101 @@
+"""DRC of a large mask (issue 11): a 10 × 10 array of the platform device plus a 1 × 1 mm released
+SOI plate with its holes; and 100k polygons (target: under 10 s). The peer is KLayout's
+width/space check on the same merged polygons, where the `verify` extra is installed."""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import shapely
+from run import Case
+
+from memsyn_cli.layout import drc, release
+from memsyn_cli.spec.material import ProcessSpec
+
+
+@functools.cache
+def _platform():
+    from memsyn_cli.pipeline import run
+    from memsyn_cli.spec.design import DesignSpec
+    from memsyn_cli.spec.loader import load
+
+    spec, _ = load("specs/platform_3dof.yaml", DesignSpec)
+    d = run(spec)
+    return d, drc.rules_for(spec.process, spec.layout.arc_tolerance_um)
+
+
+@functools.cache
+def _array():
+    d, rules = _platform()
+    x0, y0, x1, y1 = d.layout.bbox_um
+    step = max(x1 - x0, y1 - y0) + 100.0
+    items = []
+    for name in drc.SILICON:
+        for p in d.layout.layers[name].polygons:
+            ext = np.asarray(p.exterior)
+            items += [(np.round(ext + (i * step, j * step), 3), [], p.tag) for i in range(10) for j in range(10)]
+    soi = ProcessSpec(etch="soi", depth_um=25)
+    plate, holes = release.plate(1000.0, soi, soi.min_line_um)
+    off = (-1500.0, 0.0)
+    strips = []  # the perforated plate in 10 strips (each well under 4000 vertices with its holes)
+    xs = np.linspace(0, 1000, 11)
+    perforated = plate.difference(shapely.union_all(holes))
+    for a, b in zip(xs, xs[1:]):
+        s = shapely.clip_by_rect(perforated, a, 0, b, 1000)
+        for g in getattr(s, "geoms", [s]):
+            g = shapely.geometry.polygon.orient(g)
+            strips.append((np.asarray(g.exterior.coords)[:-1] + off, [np.asarray(r.coords)[:-1] + off for r in g.interiors], "plate"))
+    return {"device": items + strips}, rules, len(holes)
+
+
+def _drc_array():
+    layers, rules, _ = _array()
+    return drc.check(layers, rules, None)
+
+
+@functools.cache
+def _squares():
+    n = 100_000
+    k = int(np.ceil(np.sqrt(n)))
+    i, j = np.divmod(np.arange(n), k)
+    c = np.c_[i * 30.0, j * 30.0]
+    sq = np.array([(0, 0), (20, 0), (20, 20), (0, 20)], float)
+    return {"device": [(sq + c[m], [], "") for m in range(n)]}
+
+
+def _drc_squares():
+    _, rules = _platform()
+    return drc.check(_squares(), rules, None)
+
+
+def _klayout_array():
+    import klayout.db as kdb
+
+    layers, rules, _ = _array()
+    reg = kdb.Region()
+    for ext, holes, _ in layers["device"]:
+        p = kdb.Polygon([kdb.Point(round(x * 1000), round(y * 1000)) for x, y in ext])
+        for h in holes:
+            p.insert_hole([kdb.Point(round(x * 1000), round(y * 1000)) for x, y in h])
+        reg.insert(p)
+    reg = reg.merged()
+    reg.width_check(round((rules.min_line_um - rules.grace_um) * 1000)).count()
+    reg.space_check(round((rules.min_trench_um - rules.grace_um) * 1000)).count()
+
+
+def _has_klayout():
+    try:
+        import klayout.db  # noqa: F401
+        return True
+    except ImportError:
+        return False
+
+
+CASES = [
+    Case("drc: 10x10 platform array + 1 mm SOI plate", _drc_array, repeat=1,
+         peer=_klayout_array if _has_klayout() else None, peer_name="klayout width+space",
+         note=lambda r: f"{r.polygons} polygons, {r.vertices} vertices, {len(r.violations)} violations, {r.bodies} bodies"),
+    Case("drc: 100k squares", _drc_squares, target_s=10.0, repeat=1,
+         note=lambda r: f"{r.polygons} polygons, {len(r.violations)} violations"),
+]

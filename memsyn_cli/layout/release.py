@@ -1,0 +1,77 @@
+"""SOI release (DESIGN.md §5): the HF etch undercuts the buried oxide by u from every silicon edge.
+
+- released silicon (every link but the anchor, every beam) must come free: eroded by u it vanishes;
+  bodies wider than 2u get a pattern of square release holes (side and pitch from the process: the
+  web between holes at most √2·u), kept out of the hinges and the conjugate profiles;
+- an anchor must survive: eroded by u it still holds a disc `anchor_margin_um` across.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import shapely
+from shapely.geometry import Polygon, box
+
+from memsyn_cli.checks import Check, check
+
+
+def holes(body, keep_out, hole: float, pitch: float, edge: float) -> list[Polygon]:
+    """Square holes on a grid of `pitch`, each at least `edge` (a minimum line) inside the body and
+    outside `keep_out`; on the 1 nm grid."""
+    if body.is_empty:
+        return []
+    room = body.buffer(-(edge + hole / 2 * math.sqrt(2)), quad_segs=4)
+    if not keep_out.is_empty:
+        room = room.difference(keep_out.buffer(edge + hole / 2 * math.sqrt(2), quad_segs=4))
+    if room.is_empty:
+        return []
+    x0, y0, x1, y1 = room.bounds
+    # rows spread evenly from one side of the room to the other, at most a pitch apart
+    xs = np.linspace(x0, x1, max(2, math.ceil((x1 - x0) / pitch) + 1))
+    ys = np.linspace(y0, y1, max(2, math.ceil((y1 - y0) / pitch) + 1))
+    X, Y = np.meshgrid(xs, ys)
+    pts = shapely.points(X.ravel(), Y.ravel())
+    inside = shapely.intersects(room, pts)
+    h = hole / 2
+    c = np.round(np.c_[X.ravel()[inside], Y.ravel()[inside]], 3)
+    return list(shapely.box(c[:, 0] - h, c[:, 1] - h, c[:, 0] + h, c[:, 1] + h))
+
+
+def free(geom, u: float) -> bool:
+    """Eroded by the undercut it vanishes (the oxide under it is gone)."""
+    return shapely.buffer(geom, -u * (1 - 1e-6), quad_segs=8).is_empty
+
+
+def survives(geom, u: float, margin: float) -> bool:
+    """Eroded by the undercut it still holds a disc `margin` across."""
+    return not shapely.buffer(geom, -(u + margin / 2), quad_segs=8).is_empty
+
+
+def checks(released: dict[str, Polygon], anchors: dict[str, Polygon], process) -> list[Check]:
+    u, m = process.undercut_um, process.anchor_margin_um
+    stuck = [n for n, g in released.items() if not free(g, u)]
+    weak = [n for n, g in anchors.items() if not survives(g, u, m)]
+    return [check("release-free", not stuck, f"not free after the {u:g} µm undercut: {', '.join(stuck)} "
+                  "(wider than 2u without release holes)" if stuck else
+                  f"every released part comes free in the {u:g} µm HF undercut"),
+            check("anchor-survives", not weak, f"anchors lost to the {u:g} µm undercut (they keep less than "
+                  f"{m:g} µm of oxide across): {', '.join(weak)}" if weak else
+                  f"every anchor keeps at least {m:g} µm of oxide after the {u:g} µm undercut")]
+
+
+def plate(size: float, process, edge: float) -> tuple[Polygon, list[Polygon]]:
+    """A released square plate `size` across with its holes (the benchmark's 1 × 1 mm plate)."""
+    p = box(0, 0, size, size)
+    hs = holes(p, Polygon(), process.hole_um, process.hole_pitch_um, edge)
+    return p, hs
+
+
+def design_checks(prb, drawn, process) -> list[Check]:
+    """The release checks of a drawn device: the ground link is the anchor, every other link and
+    every beam must come free."""
+    ground = {n for n, link in prb.links.items() if link.ground}
+    released = {f"link {n}": b for n, b in drawn.bodies.items() if n not in ground}
+    released.update({f"beam {j}": b for j, b in drawn.beams.items()})
+    return checks(released, {f"link {n}": drawn.bodies[n] for n in ground if n in drawn.bodies}, process)
