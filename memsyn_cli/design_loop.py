@@ -148,7 +148,8 @@ class _Candidates:
                        figures=_hinge_figures(scaled, hinges))
 
     def draw(self, j: _Judged, tol: float) -> _Judged:
-        d = build.draw(self.prb.scaled(j.scale), j.hinges, tol, self.process.trench_um, self.process.min_line_um)
+        d = build.draw(self.prb.scaled(j.scale), j.hinges, tol, self.process.trench_um, self.process.min_line_um,
+                       self.process)
         checks = [c for c in j.checks] + d.checks
         return _Judged(j.scale, j.sweep, j.hinges, checks, "drawn", d, figures=j.figures)
 

@@ -74,3 +74,18 @@ def test_fillet_shortening_closed_form_limits():
     assert geometry.fillet_shortening(0.0, 3.0) == 0.0
     for r in (0.5, 1.5, 3.0, 7.0):
         assert 0 < geometry.fillet_shortening(r, 3.0) < r
+
+
+def test_large_polygon_split_into_pieces_that_merge_back():
+    from memsyn_cli.layout.build import _polys
+    from memsyn_cli.layout.drc import outline_vertices
+
+    t = np.linspace(0, 2 * math.pi, 9000, endpoint=False)
+    r = np.where(np.arange(9000) % 2, 490.0, 500.0)  # a 9000-vertex star: no vertex can go
+    disc = Polygon(np.c_[r * np.cos(t), r * np.sin(t)])
+    pieces = _polys(disc, "link:x")
+    assert len(pieces) > 1
+    assert all(outline_vertices(np.asarray(p.exterior), [np.asarray(h) for h in p.holes]) <= 4000 for p in pieces)
+    merged = shapely.union_all([Polygon(p.exterior, p.holes) for p in pieces])
+    # one body again, the same as the star to the snapping (at most half a nm along its outline)
+    assert isinstance(merged, Polygon) and merged.symmetric_difference(disc).area < 0.5e-3 * disc.length

@@ -34,6 +34,7 @@ class Drawn:
     beams: dict[str, Polygon]  # joint name -> beam as drawn (reaching into its pads)
     checks: list[Check]
     flexible: dict[str, Polygon] = dataclasses.field(default_factory=dict)  # joint -> beam face to face
+    holes: list[Polygon] = dataclasses.field(default_factory=list)  # SOI release holes (in the bodies already)
 
     @property
     def fits(self) -> bool:
@@ -84,8 +85,10 @@ def filleted(body, roots):
     return shapely.make_valid(shapely.union_all([body, *(r.stub for r in roots), *(r.fillets for r in roots)]))
 
 
-def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_line: float) -> Drawn:
-    """The rigid bodies and beams of the device, and the checks that judge them as drawn."""
+def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_line: float, process=None) -> Drawn:
+    """The rigid bodies and beams of the device, and the checks that judge them as drawn. On SOI
+    (`process.etch == "soi"`) the anchor is widened to survive the HF undercut and the released
+    bodies get release holes where they would not come free (memsyn_cli.layout.release)."""
     fillet = radii(trench, min_line, tol)[2]
     parts = {h.joint: geometry.build(h, math.radians(h.required_range_deg), tol, fillet) for h in hinges}
     by_joint = {h.joint: h for h in hinges}
@@ -121,10 +124,35 @@ def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_li
                                 "trenches around the hinges: the link is too short for its hinges", name))
             body = geometry.largest_piece(body)
         bodies[name] = body
+    holes: list[Polygon] = []
+    if process is not None and process.etch == "soi":
+        bodies, holes = _release(prb, bodies, parts, by_joint, process, trench, min_line, tol)
     checks += _clearance(bodies, parts, by_joint, trench, tol)
     checks.append(_min_line(bodies, parts, min_line, tol))
     checks += _motion(prb, bodies)
-    return Drawn(bodies, {j: p.drawn_beam for j, p in parts.items()}, checks, {j: p.beam for j, p in parts.items()})
+    return Drawn(bodies, {j: p.drawn_beam for j, p in parts.items()}, checks, {j: p.beam for j, p in parts.items()}, holes)
+
+
+def _release(prb, bodies, parts, by_joint, process, trench, min_line, tol):
+    """SOI: the ground links widened into anchors, the others perforated where they would not come
+    free, holes kept out of the hinges' profiles, beams and pad roots."""
+    from memsyn_cli.layout import release
+
+    fillet = radii(trench, min_line, tol)[2]
+    out, holes = dict(bodies), []
+    beams = shapely.union_all([p.drawn_beam for p in parts.values()])
+    keep_out = shapely.union_all(
+        [geometry.disc(h.joint_xy_um, h.pin_radius_um + 2 * h.gap_um + h.socket_thickness_um + min_line, tol) for h in by_joint.values()]
+        + [geometry.disc(r.face_xy, h.beam.width_um / 2 + 2 * fillet + min_line, tol) for j, h in by_joint.items() for r in parts[j].roots]
+        + [geometry.grow(beams, trench + min_line, tol)])
+    for name, body in bodies.items():
+        if prb.links[name].ground:
+            others = shapely.union_all([b for n, b in bodies.items() if n != name] + [beams.difference(body)])
+            out[name] = release.anchor_block(body, others, process, trench, tol)
+        else:
+            out[name], hs = release.perforate(body, keep_out, process, min_line)
+            holes += hs
+    return out, holes
 
 
 def _clearance(bodies, parts, by_joint, g, tol) -> list[Check]:
@@ -212,7 +240,8 @@ def to_layout(prb: PrbLinkage, drawn: Drawn, lspec) -> Layout:
     device = [(f"link:{n}", b) for n, b in drawn.bodies.items()] + [(f"beam:{j}", b) for j, b in drawn.beams.items()]
     anchor = [(f"link:{n}", drawn.bodies[n]) for n in ground]
     marker = [(f"point:{n}", geometry.disc(p, MARKER_RADIUS_UM, lspec.arc_tolerance_um)) for n, p in prb.points_um.items()]
-    polys = {"device": device, "anchor": anchor, "marker": marker}
+    polys = {"device": device, "anchor": anchor, "marker": marker,
+             "release": [(f"hole:{k}", h) for k, h in enumerate(drawn.holes)]}
     layers = {name: LayerData(layer=spec.layer, datatype=spec.datatype,
                               polygons=[q for tag, p in polys.get(name, []) for q in _polys(p, tag)])
               for name, spec in lspec.layers.items()}
@@ -230,6 +259,29 @@ def _snap(coords) -> list[tuple[float, float]]:
     return [(round(x, digits), round(y, digits)) for x, y in np.asarray(coords)[:-1]]
 
 
+def split(p: Polygon, max_vertices: int = 4000) -> list[Polygon]:
+    """A polygon cut into pieces of at most max_vertices as GDS boundaries (holes as keyholes):
+    halved across its longer side at a grid line, recursively. The pieces share the cut exactly
+    (same grid coordinate, same intersection points), so a fab's merge joins them again."""
+    from memsyn_cli.layout.drc import outline_vertices
+
+    n = outline_vertices(np.asarray(p.exterior.coords)[:-1], [np.asarray(r.coords)[:-1] for r in p.interiors])
+    if n <= max_vertices:
+        return [p]
+    x0, y0, x1, y1 = p.bounds
+    if x1 - x0 >= y1 - y0:
+        c = round((x0 + x1) / 2, 3)
+        halves = [shapely.clip_by_rect(p, x0 - 1, y0 - 1, c, y1 + 1), shapely.clip_by_rect(p, c, y0 - 1, x1 + 1, y1 + 1)]
+    else:
+        c = round((y0 + y1) / 2, 3)
+        halves = [shapely.clip_by_rect(p, x0 - 1, y0 - 1, x1 + 1, c), shapely.clip_by_rect(p, x0 - 1, c, x1 + 1, y1 + 1)]
+    out = []
+    for h in halves:
+        h = shapely.set_precision(h, GRID_UM)
+        out += [q for g in getattr(h, "geoms", [h]) if isinstance(g, Polygon) and not g.is_empty for q in split(g, max_vertices)]
+    return out
+
+
 TIDY_UM = 1.5e-3  # snapped vertices nearer than this to the line through their neighbours are dropped
 
 
@@ -240,7 +292,8 @@ def _polys(p, tag: str) -> list[PolygonData]:
     of 1.5 nm drops the 1-2 nm edges that rounding leaves (a fab's edge-pair DRC takes such an edge,
     pointing anywhere, for a corner); what remains are original vertices, on the grid."""
     snapped = shapely.simplify(shapely.set_precision(shapely.simplify(p, GRID_UM / 2), GRID_UM), TIDY_UM)
-    pieces = [g for g in getattr(snapped, "geoms", [snapped]) if isinstance(g, Polygon) and not g.is_empty]
+    pieces = [q for g in getattr(snapped, "geoms", [snapped]) if isinstance(g, Polygon) and not g.is_empty
+              for q in split(g)]
     return [PolygonData(exterior=_snap(q.exterior.coords), holes=[_snap(r.coords) for r in q.interiors], tag=tag)
             for q in (shapely.geometry.polygon.orient(g) for g in pieces)]
 

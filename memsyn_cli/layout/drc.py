@@ -56,7 +56,7 @@ def rules_for(process, arc_tolerance_um: float) -> Rules:
     aspect = process.aspect_ratio or ETCH_ASPECT[process.etch]
     g, w = process.trench_um, process.min_line_um
     return Rules(min_line_um=w, min_trench_um=g, grace_um=arc_tolerance_um + 1e-3, depth_um=depth, max_aspect=aspect,
-                 min_area_um2=w * w, min_hole_um2=g * g)
+                 min_area_um2=(w - arc_tolerance_um - 1e-3) ** 2, min_hole_um2=(g - arc_tolerance_um - 1e-3) ** 2)
 
 
 @dataclass(frozen=True)

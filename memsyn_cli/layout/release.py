@@ -75,3 +75,61 @@ def design_checks(prb, drawn, process) -> list[Check]:
     released = {f"link {n}": b for n, b in drawn.bodies.items() if n not in ground}
     released.update({f"beam {j}": b for j, b in drawn.beams.items()})
     return checks(released, {f"link {n}": drawn.bodies[n] for n in ground if n in drawn.bodies}, process)
+
+
+def perforate(body, keep_out, process, edge: float) -> tuple[Polygon, list[Polygon]]:
+    """The body with release holes where it would not come free: square holes (side `hole_um`) at
+    least `edge` (the minimum line) inside it, out of `keep_out` (hinges, profiles, pad roots), at
+    least `edge` apart, placed greedily over the parts that survive the undercut."""
+    u, h = process.undercut_um, process.hole_um
+    stuck = shapely.buffer(body, -u * (1 - 1e-6), quad_segs=8)
+    if stuck.is_empty:
+        return body, []
+    room = body.buffer(-(edge + h / math.sqrt(2)), quad_segs=4)
+    if not keep_out.is_empty:
+        room = room.difference(keep_out)
+    room = room.intersection(stuck.buffer(u + h, quad_segs=4))
+    if room.is_empty:
+        return body, []
+    step = h / 3
+    x0, y0, x1, y1 = room.bounds
+    X, Y = np.meshgrid(np.arange(x0, x1 + step, step), np.arange(y0, y1 + step, step))
+    pts = np.c_[X.ravel(), Y.ravel()]
+    pts = pts[shapely.intersects(room, shapely.points(pts))]
+    # greedy, farthest from the body's edges first: centres at least h + edge apart (Chebyshev)
+    depth = shapely.distance(body.exterior, shapely.points(pts)) if len(pts) else np.zeros(0)
+    chosen: list[np.ndarray] = []
+    sep = h + edge
+    grid: dict[tuple[int, int], list[np.ndarray]] = {}
+    for k in np.argsort(-depth, kind="stable"):
+        p = pts[k]
+        cx, cy = int(p[0] // sep), int(p[1] // sep)
+        near = [q for i in (-1, 0, 1) for j in (-1, 0, 1) for q in grid.get((cx + i, cy + j), [])]
+        if all(max(abs(p[0] - q[0]), abs(p[1] - q[1])) >= sep for q in near):
+            chosen.append(p)
+            grid.setdefault((cx, cy), []).append(p)
+    c = np.round(np.asarray(chosen), 3).reshape(-1, 2)
+    hs = list(shapely.box(c[:, 0] - h / 2, c[:, 1] - h / 2, c[:, 0] + h / 2, c[:, 1] + h / 2))
+    return (body.difference(shapely.union_all(hs)) if hs else body), hs
+
+
+def anchor_block(ground, others, process, trench: float, tol: float):
+    """The ground link widened into an anchor that survives the undercut: a disc of radius
+    u + margin/2 (and a hair) where the ground link is farthest from everything else, kept
+    RELIEF × trench from every other part."""
+    from memsyn_cli.hinges import geometry
+
+    u, m = process.undercut_um, process.anchor_margin_um
+    radius = (u + m / 2) * 1.05 + 2 * tol
+    x0, y0, x1, y1 = ground.bounds
+    step = max(1.0, min(x1 - x0, y1 - y0, 4 * radius) / 8)
+    X, Y = np.meshgrid(np.arange(x0, x1 + step, step), np.arange(y0, y1 + step, step))
+    pts = shapely.points(X.ravel(), Y.ravel())
+    pts = pts[shapely.intersects(ground, pts)]
+    if not len(pts):
+        return ground
+    best = pts[int(np.argmax(shapely.distance(others, pts)))] if not others.is_empty else pts[0]
+    block = geometry.disc((best.x, best.y), radius, tol)
+    if not others.is_empty:
+        block = block.difference(geometry.grow(others, geometry.RELIEF * trench, tol))
+    return shapely.union_all([ground, block])
