@@ -131,6 +131,7 @@ class HingeParts:
     roots: tuple[Root, ...] = ()
     setback_um: float = 0.0  # each pad face lies this far beyond the nominal arc end (see build)
     keep_off: Polygon = Polygon()  # where no other rigid silicon may be: the trench about the beam, wider at its roots
+    keep_offs: tuple = ()  # the same with ever smaller root reliefs, the last without (where a relief would cut a link)
 
 
 def frame(h: Hinge):
@@ -158,7 +159,7 @@ def _pad(O, R, w_beam, w_pad, phi, backward, length, w_bar=None) -> tuple[Polygo
 
 
 ELBOW = 0.85
-RELIEF = 1.46  # see layout.build.radii: 2 × 0.726, the narrowest trench end a fab's DRC accepts, in trenches
+RELIEFS = (1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1)  # reliefs reach this many trenches beyond each root fillet's circle, widest first
 STUB = 5.0  # a root stub reaches w + this many fillet radii past its pad face: room for the fillets  # where each arm's elbow sits on the line from the other pad to its own
 
 
@@ -195,6 +196,16 @@ def _beam_polygons(O, R, w, phi_a, phi_b, s, setback, overlap, stub, fillet, tol
     if s < 0:
         stubs = stubs[::-1]
     return band(idx[1], idx[4]), band(idx[0], idx[5]), stubs, t
+
+
+def fillet_centre(O, r_edge: float, phi_face: float, into: float, radius: float, outer: bool) -> np.ndarray | None:
+    """Centre of the fillet circle that touches the pad face (the radial line at phi_face) and the
+    beam edge of radius r_edge about O (see _fillet)."""
+    rho = r_edge + radius if outer else r_edge - radius
+    if rho <= radius:
+        return None
+    d = math.asin(radius / rho)
+    return np.asarray(O, float) + rho * np.array([math.cos(phi_face + into * d), math.sin(phi_face + into * d)])
 
 
 def _fillet(O, r_edge: float, t: np.ndarray, phi_face: float, into: float, radius: float, outer: bool, tol: float) -> Polygon:
@@ -246,13 +257,20 @@ def build(h: Hinge, required_rotation_rad: float, tol: float, fillet_um: float =
     fillets = [shapely.union_all([_fillet(O, R + side * w / 2, grid, phi, into, fillet_um, side > 0, tol) for side in (1, -1)])
                if fillet_um > 0 else Polygon() for phi, into in ((phi_a, s), (phi_b, -s))]
     faces = [O + R * np.array([math.cos(p), math.sin(p)]) for p in (phi_a, phi_b)]
-    keep_off = grow(shapely.union_all([beam, *fillets]), g, tol)
+    keep_off = plain = grow(shapely.union_all([beam, *fillets]), g, tol)
     if fillet_um > 0:
-        # Reliefs: the trench that ends against a root (between the beam and a bar of its own link
-        # passing by) ends in an arc a fab's DRC measures across; widened to RELIEF × g about the
-        # root zone (fillets and the first stretch of beam) its end arcs are wide enough (layout.build.radii).
-        zones = [shapely.union_all([f, beam.intersection(disc(c, w / 2 + 3 * fillet_um, tol))]) for f, c in zip(fillets, faces)]
-        keep_off = shapely.union_all([keep_off, *(grow(z, RELIEF * g, tol) for z in zones)])
+        # Reliefs: a trench that ends against a root (between the beam and a bar passing by) would
+        # end in two roundings that do not fit in one trench width (layout.build.radii); a disc
+        # about each fillet's centre, a trench beyond the fillet, makes that end one wide arc
+        # concentric with the fillet.
+        centres = [fillet_centre(O, R + side * w / 2, phi, into, fillet_um, side > 0)
+                   for phi, into in ((phi_a, s), (phi_b, -s)) for side in (1, -1)]
+        variants = [shapely.union_all([plain, *(grow(shapely.Point(c), fillet_um + f * g, tol) for c in centres if c is not None)])
+                    for f in RELIEFS]
+        keep_off = variants[0]
+    else:
+        variants = []
+    variants.append(plain)
 
     # Each arm runs from the joint to an elbow on the line through the two pads' far ends, then
     # along that line to its pad: that line keeps the trench from the beam, and the elbows sit
@@ -261,7 +279,11 @@ def build(h: Hinge, required_rotation_rad: float, tol: float, fillet_um: float =
     arm_half = min(rp, wp) / 2  # the pin arm is half as wide as the pin, to leave the profile room to turn
     arm_a = shapely.union(shapely.convex_hull(shapely.union(disc(J, arm_half, tol), disc(elbow_a, wp / 2, tol))),
                           _bar(elbow_a, att_a, wp, tol))
-    pin = shapely.union_all([disc(J, rp, tol), arm_a]).difference(keep_off).union(pad_a)
+    raw_pin = shapely.union_all([disc(J, rp, tol), arm_a])
+    for k in variants:  # the widest relief that does not cut the arm off its pad
+        pin = raw_pin.difference(k).union(pad_a)
+        if pieces(pin) == 1:
+            break
     defects = []
     room = pieces(pin) != 1 or not pin.contains(shapely.Point(J))
     if room:
@@ -283,7 +305,10 @@ def build(h: Hinge, required_rotation_rad: float, tol: float, fillet_um: float =
     if hi <= lo:
         defects.append(f"no room for the concave profile: the window for ±{math.degrees(required_rotation_rad):.1f}° takes the whole circle")
     raw_sock = shapely.union_all([socket, arm_b])
-    sock = raw_sock.difference(keep_off).difference(grow(pin, g, tol)).union(pad_b)
+    for k in variants:
+        sock = raw_sock.difference(k).difference(grow(pin, g, tol)).union(pad_b)
+        if pieces(sock) == 1:
+            break
     if pieces(sock) != 1:
         room = True
         defects.append("the concave profile is cut off from its pad by the trench around the beam or the pin")
@@ -304,7 +329,7 @@ def build(h: Hinge, required_rotation_rad: float, tol: float, fillet_um: float =
     return HingeParts(beam=beam, pin_side=pin, socket_side=sock, core=core,
                       attach={h.pin_link: tuple(att_a), h.socket_link: tuple(att_b)}, defects=tuple(defects),
                       needs_room=room, drawn_beam=drawn_beam, roots=roots, setback_um=setback,
-                      keep_off=keep_off)
+                      keep_off=keep_off, keep_offs=tuple(variants))
 
 
 def largest_piece(geom) -> Polygon:

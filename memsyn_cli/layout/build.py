@@ -85,6 +85,29 @@ def filleted(body, roots):
     return shapely.make_valid(shapely.union_all([body, *(r.stub for r in roots), *(r.fillets for r in roots)]))
 
 
+def _body(prb, name, link, parts, by_joint, guard, trench, min_line, tol):
+    """One link's rigid body: its hinges' profiles and pads, bars between them and to its points,
+    every other beam's trench kept, cleaned, its beam roots stubbed and filleted."""
+    keep_off = shapely.union_all(list(guard.values()))
+    # a hinge's own parts already keep the trench from its own beam; here from every other beam
+    others = {j: shapely.union_all([b for k, b in guard.items() if k != j]) for j in link.joints if j in parts}
+    own = [(parts[j].pin_side if by_joint[j].pin_link == name else parts[j].socket_side).difference(others[j])
+           for j in link.joints if j in parts]
+    attach = [np.asarray(parts[j].attach[name]) for j in link.joints if j in parts]
+    wp = max((by_joint[j].pad_width_um for j in link.joints if j in by_joint), default=1.0)
+    pts = [np.asarray(prb.points_um[p]) for p in link.points]
+    extra = _bars(attach, wp, tol)
+    if pts and attach:
+        hub = np.mean(attach, axis=0)
+        extra += [LineString([hub, *link.routes_um.get(n, []), p]).buffer(wp / 2, quad_segs=8)
+                  for n, p in zip(link.points, pts)]  # a route: the arm bent around a swept area
+    raw = shapely.union_all(own + extra)
+    body = shapely.make_valid(raw.difference(keep_off).union(shapely.union_all(own)) if extra else raw)
+    body = clean(body, trench, min_line, tol)
+    roots = [r for j in link.joints if j in parts for r in parts[j].roots if r.link == name]
+    return filleted(body, roots)
+
+
 def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_line: float, process=None) -> Drawn:
     """The rigid bodies and beams of the device, and the checks that judge them as drawn. On SOI
     (`process.etch == "soi"`) the anchor is widened to survive the HF undercut and the released
@@ -92,10 +115,8 @@ def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_li
     fillet = radii(trench, min_line, tol)[2]
     parts = {h.joint: geometry.build(h, math.radians(h.required_range_deg), tol, fillet) for h in hinges}
     by_joint = {h.joint: h for h in hinges}
-    guard = {j: p.keep_off for j, p in parts.items()}
-    keep_off = shapely.union_all(list(guard.values()))
-    # a hinge's own parts already keep the trench from its own beam; here from every other beam
-    others = {j: shapely.union_all([b for k, b in guard.items() if k != j]) for j in parts}
+    guards = [{j: p.keep_offs[min(k, len(p.keep_offs) - 1)] for j, p in parts.items()}
+              for k in range(max((len(p.keep_offs) for p in parts.values()), default=1))]
     checks: list[Check] = []
     for j, p in parts.items():
         checks.append(check("hinge-fit", not p.defects, "; ".join(p.defects) or
@@ -104,21 +125,11 @@ def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_li
     for name, link in prb.links.items():
         if link.virtual:
             continue
-        own = [(parts[j].pin_side if by_joint[j].pin_link == name else parts[j].socket_side).difference(others[j])
-               for j in link.joints if j in parts]
-        attach = [np.asarray(parts[j].attach[name]) for j in link.joints if j in parts]
-        wp = max((by_joint[j].pad_width_um for j in link.joints if j in by_joint), default=1.0)
-        pts = [np.asarray(prb.points_um[p]) for p in link.points]
-        extra = _bars(attach, wp, tol)
-        if pts and attach:
-            hub = np.mean(attach, axis=0)
-            extra += [LineString([hub, *link.routes_um.get(n, []), p]).buffer(wp / 2, quad_segs=8)
-                      for n, p in zip(link.points, pts)]  # a route: the arm bent around a swept area
-        raw = shapely.union_all(own + extra)
-        body = shapely.make_valid(raw.difference(keep_off).union(shapely.union_all(own)) if extra else raw)
-        body = clean(body, trench, min_line, tol)
-        roots = [r for j in link.joints if j in parts for r in parts[j].roots if r.link == name]
-        body = filleted(body, roots)
+        for guard in guards:  # with the widest root reliefs that do not cut the link
+            body = _body(prb, name, link, parts, by_joint, guard, trench, min_line, tol)
+            if geometry.pieces(body) == 1 and geometry.pieces(shapely.make_valid(
+                    body.buffer(-(min_line / 2 - 2 * tol - 1e-3), quad_segs=4))) == 1:  # no neck under the min line
+                break
         if geometry.pieces(body) != 1:
             checks.append(check("link-body", False, f"link {name} is cut in {geometry.pieces(body)} pieces by the "
                                 "trenches around the hinges: the link is too short for its hinges", name))

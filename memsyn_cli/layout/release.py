@@ -116,7 +116,7 @@ def perforate(body, keep_out, process, edge: float) -> tuple[Polygon, list[Polyg
 def anchor_block(ground, others, process, trench: float, tol: float):
     """The ground link widened into an anchor that survives the undercut: a disc of radius
     u + margin/2 (and a hair) where the ground link is farthest from everything else, kept
-    RELIEF × trench from every other part."""
+    two trenches from every other part."""
     from memsyn_cli.hinges import geometry
 
     u, m = process.undercut_um, process.anchor_margin_um
@@ -131,5 +131,5 @@ def anchor_block(ground, others, process, trench: float, tol: float):
     best = pts[int(np.argmax(shapely.distance(others, pts)))] if not others.is_empty else pts[0]
     block = geometry.disc((best.x, best.y), radius, tol)
     if not others.is_empty:
-        block = block.difference(geometry.grow(others, geometry.RELIEF * trench, tol))
+        block = block.difference(geometry.grow(others, 2 * trench, tol))
     return shapely.union_all([ground, block])
