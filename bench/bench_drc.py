@@ -35,7 +35,8 @@ def _array():
         for p in d.layout.layers[name].polygons:
             ext = np.asarray(p.exterior)
             items += [(np.round(ext + (i * step, j * step), 3), [], p.tag) for i in range(10) for j in range(10)]
-    soi = ProcessSpec(etch="soi", depth_um=25)
+    # the plate's holes at the platform's own rules (RIE 50 µm: 10 µm trench), released by an 8 µm undercut
+    soi = ProcessSpec(etch="soi", depth_um=50, release_hole_um=rules.min_trench_um, undercut_um=8.0)
     plate, holes = release.plate(1000.0, soi, soi.min_line_um)
     off = (-1500.0, 0.0)
     strips = []  # the perforated plate in 10 strips (each well under 4000 vertices with its holes)

@@ -42,3 +42,22 @@ def test_anchor_survives_only_when_wide_enough():
     assert not release.survives(box(0, 0, 100, 8.0), u, m)  # today's 8 µm anchor bar: freed by the HF
     (c,) = [c for c in release.checks({}, {"ground": box(0, 0, 100, 8.0)}, SOI) if c.name == "anchor-survives"]
     assert not c.passed
+
+
+def test_soi_variant_of_an_example_releases_and_passes_the_drc():
+    """The four-bar function generator on SOI (25 µm device layer) with 30 µm links: the links get
+    release holes, the ground link an anchor that survives the undercut, and the mask passes the DRC."""
+    import yaml
+
+    from memsyn_cli.pipeline import run
+    from memsyn_cli.spec.design import DesignSpec
+
+    raw = yaml.safe_load(open("specs/fourbar_function.yaml"))
+    raw.update(name="ff-soi", process={"etch": "soi", "depth_um": 25})
+    raw.setdefault("layout", {})["link_width_um"] = 30
+    d = run(DesignSpec.model_validate(raw))
+    assert d.passed, [c for c in d.checks if not c.passed]
+    names = {c.name for c in d.checks}
+    assert {"release-free", "anchor-survives", "drc-width", "drc-connectivity"} <= names
+    holes = sum(len(p.holes) for p in d.layout.layers["device"].polygons if p.tag.startswith("link:"))
+    assert holes > 20
