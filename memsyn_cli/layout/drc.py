@@ -96,66 +96,63 @@ def outline_vertices(exterior: np.ndarray, holes: list[np.ndarray]) -> int:
     return len(exterior) + sum(len(h) + 2 for h in holes)
 
 
-def polygon_rules(exterior, holes, rules: Rules, where: str) -> list[Violation]:
-    out = []
-    rings = [np.asarray(exterior, float)] + [np.asarray(h, float) for h in holes]
-    ext = rings[0]
-    x0, y0 = (float(ext[0][0]), float(ext[0][1])) if len(ext) else (0.0, 0.0)
-    n = outline_vertices(rings[0], rings[1:])
-    if n > rules.max_vertices:
-        out.append(Violation("vertices", n, rules.max_vertices, x0, y0, f"{where}: split it"))
-    for r in rings:
-        q = r / rules.grid_um
-        off = np.abs(q - np.round(q)) > 1e-6
-        if off.any():
-            k = int(np.argmax(off.any(axis=1)))
-            out.append(Violation("grid", float(np.max(np.abs(q - np.round(q))) * rules.grid_um), 0.0,
-                                 float(r[k][0]), float(r[k][1]), f"{where}: vertex off the {rules.grid_um * 1e3:g} nm grid"))
-            break
-    for r in rings:
-        if len(r) < 3:
-            out.append(Violation("validity", 0, 0, x0, y0, f"{where}: a ring of {len(r)} vertices is not closed"))
-            return out
-        same = np.all(r == np.roll(r, -1, axis=0), axis=1)
-        if same.any():
-            k = int(np.argmax(same))
-            out.append(Violation("validity", 0, 0, float(r[k][0]), float(r[k][1]), f"{where}: repeated vertex"))
-            return out
-    poly = Polygon(rings[0], rings[1:])
-    if not poly.is_valid:
-        reason = shapely.is_valid_reason(poly)
-        xy = [float(v) for v in reason[reason.find("[") + 1:reason.find("]")].split()] if "[" in reason else [x0, y0]
-        out.append(Violation("validity", 0, 0, xy[0], xy[-1], f"{where}: {reason.split('[')[0].strip().lower()}"))
-    return out
-
-
 # ---------------------------------------------------------------- merged silicon
 
 def merge(polygons) -> list[Polygon]:
     """The union of the polygons, as a list of bodies (exterior counter-clockwise, holes clockwise)."""
-    u = shapely.union_all(np.asarray([p for p in polygons if not p.is_empty], dtype=object))
-    parts = [g for g in getattr(u, "geoms", [u]) if isinstance(g, Polygon) and not g.is_empty]
-    return [shapely.geometry.polygon.orient(p) for p in parts]
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    arr = shapely.get_parts(np.asarray([p for p in polygons if not p.is_empty], dtype=object))
+    arr = arr[[isinstance(g, Polygon) and not g.is_empty for g in arr]] if len(arr) else arr
+    if not len(arr):
+        return []
+    # only polygons that touch need a union: group them first (GEOS's union of many disjoint
+    # polygons is slow), then union each group
+    i, j = shapely.STRtree(arr).query(arr, predicate="intersects")
+    n, label = connected_components(coo_matrix((np.ones(len(i)), (i, j)), shape=(len(arr), len(arr))), directed=False)
+    size = np.bincount(label, minlength=n)
+    alone = size[label] == 1
+    parts = list(arr[alone])
+    rest = np.nonzero(~alone)[0]
+    order = rest[np.argsort(label[rest], kind="stable")]
+    cuts = np.nonzero(np.diff(label[order]))[0] + 1
+    for group in (np.split(order, cuts) if len(order) else []):
+        u = shapely.union_all(arr[group])
+        parts += [g for g in getattr(u, "geoms", [u]) if isinstance(g, Polygon) and not g.is_empty]
+    return list(shapely.orient_polygons(np.asarray(parts, dtype=object)))
+
+
+def _rings(bodies: list[Polygon]):
+    """Every ring's vertices (without the closing repeat): coords, the ring of each vertex, the
+    body of each ring (vectorised through shapely's ragged arrays)."""
+    if not bodies:
+        return np.zeros((0, 2)), np.zeros(0, int), np.zeros(0, int), np.zeros(1, int)
+    _, coords, (ring_off, geom_off) = shapely.to_ragged_array(np.asarray(bodies, dtype=object))
+    n_ring = len(ring_off) - 1
+    ring_len = np.diff(ring_off)
+    keep = np.ones(len(coords), bool)
+    keep[ring_off[1:] - 1] = False  # the closing repeat
+    coords = coords[keep]
+    lens = ring_len - 1
+    ring_of_vertex = np.repeat(np.arange(n_ring), lens)
+    body_of_ring = np.repeat(np.arange(len(geom_off) - 1), np.diff(geom_off))
+    starts = np.r_[0, np.cumsum(lens)]
+    return coords, ring_of_vertex, body_of_ring, starts
 
 
 def _edges(bodies: list[Polygon]):
-    """Every edge of the bodies: start, end, body index, and whether it is the first/last of its ring
+    """Every edge of the bodies: start, end, body index, and the index of the next edge of its ring
     (for adjacency)."""
-    starts, ends, owner, nxt = [], [], [], []
-    base = 0
-    for b, p in enumerate(bodies):
-        for ring in [p.exterior, *p.interiors]:
-            c = np.asarray(ring.coords)[:-1]
-            m = len(c)
-            starts.append(c)
-            ends.append(np.roll(c, -1, axis=0))
-            owner.append(np.full(m, b))
-            nxt.append(base + (np.arange(m) + 1) % m)
-            base += m
-    if not starts:
+    coords, ring, body_of_ring, starts = _rings(bodies)
+    if len(coords) == 0:
         z = np.zeros((0, 2))
         return z, z, np.zeros(0, int), np.zeros(0, int)
-    return np.vstack(starts), np.vstack(ends), np.concatenate(owner), np.concatenate(nxt)
+    k = np.arange(len(coords))
+    nxt = k + 1
+    last = starts[1:] - 1
+    nxt[last] = starts[:-1]
+    return coords, coords[nxt], body_of_ring[ring], nxt
 
 
 def _front(p0, d, q):
@@ -261,19 +258,19 @@ def _cluster(rule: str, values, limit: float, xy, detail: str, cell: float) -> l
 
 def _acute(bodies: list[Polygon]):
     """Corners under 90°: (angle_deg, x, y, on_silicon) for every such vertex."""
-    out = []
-    for p in bodies:
-        for ring in [p.exterior, *p.interiors]:
-            c = np.asarray(ring.coords)[:-1]
-            e_in = c - np.roll(c, 1, axis=0)
-            e_out = np.roll(c, -1, axis=0) - c
-            cross = e_in[:, 0] * e_out[:, 1] - e_in[:, 1] * e_out[:, 0]
-            dot = np.einsum("ij,ij->i", e_in, e_out)
-            turn = np.degrees(np.arctan2(cross, dot))  # > 0: a convex corner (the silicon on the left)
-            angle = 180 - np.abs(turn)  # the corner's angle on the side it is sharp on
-            for k in np.nonzero(angle < 90 - 1e-9)[0]:
-                out.append((float(angle[k]), float(c[k, 0]), float(c[k, 1]), bool(turn[k] > 0)))
-    return out
+    a, b, _, nxt = _edges(bodies)
+    if len(a) == 0:
+        return []
+    prev = np.empty_like(nxt)
+    prev[nxt] = np.arange(len(nxt))
+    e_out = b - a
+    e_in = e_out[prev]
+    cross = e_in[:, 0] * e_out[:, 1] - e_in[:, 1] * e_out[:, 0]
+    dot = np.einsum("ij,ij->i", e_in, e_out)
+    turn = np.degrees(np.arctan2(cross, dot))  # > 0: a convex corner (the silicon on the left)
+    angle = 180 - np.abs(turn)
+    k = np.nonzero(angle < 90 - 1e-9)[0]
+    return [(float(angle[i]), float(a[i, 0]), float(a[i, 1]), bool(turn[i] > 0)) for i in k]
 
 
 def silicon_rules(bodies: list[Polygon], rules: Rules) -> list[Violation]:
@@ -295,16 +292,85 @@ def silicon_rules(bodies: list[Polygon], rules: Rules) -> list[Violation]:
                         f"{rules.depth_um:g} µm deep: the etch clears {rules.max_aspect:g}:1", rules.min_trench_um)
     for ang, x, y, convex in _acute(bodies):
         out.append(Violation("acute-angle", ang, 90.0, x, y, "silicon corner" if convex else "trench corner"))
-    for p in bodies:
-        if p.area < rules.min_area_um2:
-            c = p.representative_point()
-            out.append(Violation("min-area", p.area, rules.min_area_um2, c.x, c.y))
-        for h in p.interiors:
-            hp = Polygon(h)
-            if hp.area < rules.min_hole_um2:
-                c = hp.representative_point()
-                out.append(Violation("min-hole", hp.area, rules.min_hole_um2, c.x, c.y))
+    arr = np.asarray(bodies, dtype=object)
+    if len(arr):
+        area = shapely.area(arr)
+        for k in np.nonzero(area < rules.min_area_um2)[0]:
+            c = arr[k].representative_point()
+            out.append(Violation("min-area", float(area[k]), rules.min_area_um2, c.x, c.y))
+        nh = shapely.get_num_interior_rings(arr)
+        if nh.sum():
+            owner = np.repeat(np.arange(len(arr)), nh)
+            idx = np.concatenate([np.arange(n) for n in nh])
+            holes = shapely.polygons(shapely.get_interior_ring(arr[owner], idx))
+            ha = shapely.area(holes)
+            for k in np.nonzero(ha < rules.min_hole_um2)[0]:
+                c = holes[k].representative_point()
+                out.append(Violation("min-hole", float(ha[k]), rules.min_hole_um2, c.x, c.y))
     return out
+
+
+def _layer_rules(items, rules: Rules, name: str):
+    """The per-polygon rules of one layer, vectorised: (violations, polygons as shapely objects)."""
+    out: list[Violation] = []
+    rings, ring_poly = [], []
+    for k, (ext, holes, _) in enumerate(items):
+        for r in (ext, *holes):
+            rings.append(np.asarray(r, float).reshape(-1, 2))
+            ring_poly.append(k)
+    if not rings:
+        return out, []
+    lens = np.array([len(r) for r in rings])
+    ring_poly = np.asarray(ring_poly)
+    coords = np.concatenate(rings)
+    where = lambda k: f"{name}/{items[k][2] or k}"  # noqa: E731
+    first = np.r_[0, np.cumsum(lens)[:-1]]
+    # vertices as written: each hole joins by a keyhole (2 more)
+    nv = np.bincount(ring_poly, weights=lens, minlength=len(items)) + 2 * (np.bincount(ring_poly, minlength=len(items)) - 1)
+    for k in np.nonzero(nv > rules.max_vertices)[0]:
+        x, y = items[k][0][0]
+        out.append(Violation("vertices", int(nv[k]), rules.max_vertices, float(x), float(y), f"{where(k)}: split it"))
+    q = coords / rules.grid_um
+    dev = np.abs(q - np.round(q)).max(axis=1)
+    vpoly = np.repeat(ring_poly, lens)
+    off = np.nonzero(dev > 1e-6)[0]
+    for k, i in zip(*np.unique(vpoly[off], return_index=True)):
+        j = off[i]
+        out.append(Violation("grid", float(dev[j] * rules.grid_um), 0.0, float(coords[j, 0]), float(coords[j, 1]),
+                             f"{where(k)}: vertex off the {rules.grid_um * 1e3:g} nm grid"))
+    bad = set()
+    for k in np.unique(ring_poly[lens < 3]):
+        x, y = items[k][0][0] if len(items[k][0]) else (0.0, 0.0)
+        out.append(Violation("validity", 0, 0, float(x), float(y), f"{where(k)}: a ring of fewer than 3 vertices is not closed"))
+        bad.add(int(k))
+    nxt = np.arange(len(coords)) + 1
+    nxt[first + lens - 1] = first
+    rep = np.nonzero(np.all(coords == coords[nxt], axis=1))[0]
+    for k, i in zip(*np.unique(vpoly[rep], return_index=True)):
+        if int(k) not in bad:
+            j = rep[i]
+            out.append(Violation("validity", 0, 0, float(coords[j, 0]), float(coords[j, 1]), f"{where(k)}: repeated vertex"))
+            bad.add(int(k))
+    ok = np.asarray([k for k in range(len(items)) if k not in bad], int)
+    polys = np.empty(len(ok), dtype=object)
+    if len(ok):
+        plain = np.asarray([not items[k][1] for k in ok], bool)
+        if plain.any():  # hole-free polygons in one vectorised call: rings closed by shapely
+            sel = ok[plain]
+            ring_of = np.repeat(np.arange(len(sel)), [len(items[k][0]) for k in sel])
+            pts = np.concatenate([np.asarray(items[k][0], float).reshape(-1, 2) for k in sel])
+            polys[plain] = shapely.polygons(shapely.linearrings(pts, indices=ring_of))
+        for m in np.nonzero(~plain)[0]:
+            polys[m] = Polygon(items[ok[m]][0], items[ok[m]][1])
+    valid = shapely.is_valid(polys) if len(polys) else np.zeros(0, bool)
+    for k, p in zip(np.asarray(ok)[~valid], polys[~valid]):
+        reason = shapely.is_valid_reason(p)
+        xy = [float(v) for v in reason[reason.find("[") + 1:reason.find("]")].split()] if "[" in reason else [0.0, 0.0]
+        out.append(Violation("validity", 0, 0, xy[0], xy[-1], f"{where(k)}: {reason.split('[')[0].strip().lower()}"))
+    fixed = [p if v else shapely.make_valid(p) for p, v in zip(polys, valid)]
+    # a polygon with a repeated vertex is still silicon: judged with the others
+    fixed += [shapely.make_valid(Polygon(items[k][0], items[k][1])) for k in sorted(bad) if len(items[k][0]) >= 3]
+    return out, fixed
 
 
 def check(layers: dict[str, list[tuple[np.ndarray, list[np.ndarray], str]]], rules: Rules,
@@ -313,16 +379,14 @@ def check(layers: dict[str, list[tuple[np.ndarray, list[np.ndarray], str]]], rul
     not checked); `links` (optional: {tag: polygon} of link bodies and beams) adds the hinge
     connectivity rule."""
     out: list[Violation] = []
-    polys, nverts = [], 0
-    count = 0
+    polys, nverts, count = [], 0, 0
     for name, items in layers.items():
-        for k, (ext, holes, tag) in enumerate(items):
-            count += 1
-            nverts += len(ext) + sum(len(h) for h in holes)
-            out += polygon_rules(ext, holes, rules, f"{name}/{tag or k}")
-            if name in SILICON and len(ext) >= 3:
-                p = Polygon(ext, holes)
-                polys.append(p if p.is_valid else shapely.make_valid(p))
+        count += len(items)
+        nverts += sum(len(ext) + sum(len(h) for h in holes) for ext, holes, _ in items)
+        v, ps = _layer_rules(items, rules, name)
+        out += v
+        if name in SILICON:
+            polys += ps
     bodies = merge(polys)
     out += silicon_rules(bodies, rules)
     if bodies_expected is not None and len(bodies) != bodies_expected:

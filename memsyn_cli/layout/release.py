@@ -1,4 +1,4 @@
-"""SOI release (DESIGN.md §5): the HF etch undercuts the buried oxide by u from every silicon edge.
+"""SOI release: the HF etch undercuts the buried oxide by u from every silicon edge.
 
 - released silicon (every link but the anchor, every beam) must come free: eroded by u it vanishes;
   bodies wider than 2u get a pattern of square release holes (side and pitch from the process: the

@@ -29,7 +29,7 @@ class ProcessSpec(Strict):
     aspect_ratio: Positive | None = Field(None, ge=0.1, le=1000.0)  # default: rie 5, drie 10, soi 10
     min_trench_um: Positive | None = Field(None, ge=1e-3, le=1e4)  # default: depth / aspect ratio
     min_line_um: Positive = Field(3.0, ge=1e-3, le=1e4)  # narrowest silicon line (beam) the lithography and etch keep
-    # SOI release (etch: soi; DESIGN.md §5): depth_um is the device layer the etch goes through
+    # SOI release (etch: soi): depth_um is the device layer the etch goes through
     box_um: Positive = Field(2.0, ge=0.05, le=100.0)  # buried oxide under the device layer
     undercut_um: Positive = Field(8.0, ge=0.1, le=1000.0)  # lateral HF undercut of the release etch
     release_hole_um: Positive | None = Field(None, ge=1e-3, le=1e3)  # square release hole side; default: the min trench
