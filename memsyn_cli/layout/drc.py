@@ -1,6 +1,6 @@
 """memsyn's own design-rule check, on the polygons as written, merged per layer as a fab's DRC does.
 
-Rules (values from the process, DESIGN.md §5; `rules_for`):
+Rules (values from the process: `rules_for`):
 - polygon rules on every written polygon: `validity` (closed, simple, no repeated vertex),
   `vertices` (at most 4000 per GDS boundary, holes counted as keyholes), `grid` (every vertex on
   the 1 nm database grid);
