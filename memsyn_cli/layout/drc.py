@@ -310,6 +310,21 @@ def silicon_rules(bodies: list[Polygon], rules: Rules) -> list[Violation]:
     return out
 
 
+def _written_vertices(item) -> int:
+    """The largest boundary the GDS/DXF writers make of a polygon with holes (keyholes and splits at
+    4000 vertices: memsyn_cli.export.rings.outlines)."""
+    ext, holes, tag = item
+    if not len(holes):
+        return len(ext)
+    from memsyn_cli.export.rings import outlines
+    from memsyn_cli.layout.model import PolygonData
+
+    try:
+        return max(len(o) for o in outlines(PolygonData(ext, list(holes), tag)))
+    except ValueError:
+        return outline_vertices(np.asarray(ext), [np.asarray(h) for h in holes])
+
+
 def _layer_rules(items, rules: Rules, name: str):
     """The per-polygon rules of one layer, vectorised: (violations, polygons as shapely objects)."""
     out: list[Violation] = []
@@ -328,8 +343,10 @@ def _layer_rules(items, rules: Rules, name: str):
     # vertices as written: each hole joins by a keyhole (2 more)
     nv = np.bincount(ring_poly, weights=lens, minlength=len(items)) + 2 * (np.bincount(ring_poly, minlength=len(items)) - 1)
     for k in np.nonzero(nv > rules.max_vertices)[0]:
-        x, y = items[k][0][0]
-        out.append(Violation("vertices", int(nv[k]), rules.max_vertices, float(x), float(y), f"{where(k)}: split it"))
+        n_written = _written_vertices(items[k])
+        if n_written > rules.max_vertices:
+            x, y = items[k][0][0]
+            out.append(Violation("vertices", n_written, rules.max_vertices, float(x), float(y), f"{where(k)}: split it"))
     q = coords / rules.grid_um
     dev = np.abs(q - np.round(q)).max(axis=1)
     vpoly = np.repeat(ring_poly, lens)
