@@ -83,7 +83,7 @@ def complete(layout: Layout, spec, name: str) -> Layout:
     if "die" in wanted:
         new["die"] = _polys([box(xmin, ymin, xmax, ymax)], f"die:{xmax - xmin:g}x{ymax - ymin:g}um")
     if "etch" in wanted:
-        undercut = getattr(process, "undercut_um", None) or 0.0
+        undercut = (getattr(process, "undercut_um", None) or 0.0) if getattr(process, "etch", "") == "soi" else 0.0
         keep_r = max(process.min_line_um / 2, undercut)
         new["etch"] = _polys([etching.etch_region(layout, trench, tol, keep_r, printed)], "etch")
     layers = dict(layout.layers)
