@@ -161,6 +161,7 @@ class _Candidates:
 
 Validate = Callable[[float, list[Hinge]], Any]  # (drawn scale, hinges as placed) -> Validation (with .checks)
 MAX_RESIZE = 4  # rounds of re-sizing one candidate's hinges from its validation
+MAX_GROWTH = 2.0  # a re-size lengthens a beam by at most this factor per round
 
 
 def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate | None = None) -> Outcome:
@@ -289,6 +290,7 @@ def learn(learnt: _Learnt, j: _Judged, material) -> tuple[_Learnt, str]:
         if "validation-strain" in failed and hv.peak_strain > material.strain_limit and h.peak_strain_at_required > 0:
             old = strain.get(hv.joint, 1.0)  # still over: at least the remaining excess on top of what was learnt
             f = max(hv.peak_strain / h.peak_strain_at_required, old * hv.peak_strain / material.strain_limit) * 1.02
+            f = min(f, MAX_GROWTH * old)  # a step at a time: the beam model's strain is not linear that far
             if f > old:
                 strain[hv.joint] = f
                 what.append(f"beam {hv.joint} sized for {f:.2f}× the pure-couple strain")

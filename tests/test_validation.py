@@ -1,6 +1,7 @@
 """Kinetostatic validation of drawn designs (memsyn_cli.validation): energy balance on a real device,
 the checks going red where the examples fail, actuation options, `memsyn validate` and `synth`."""
 
+import dataclasses
 import json
 import math
 
@@ -200,6 +201,47 @@ def test_a_device_that_stops_following_fails_the_run(fourbar, monkeypatch):
     c = {k.name: k for k in v.checks}
     assert not c["validation-converged"].passed and not v.converged
     assert v.input_range_deg[1] < math.degrees(0.2) + 1e-9
+
+
+def test_a_jump_to_another_equilibrium_is_cut_not_taken(fourbar, monkeypatch):
+    """Newton from a far guess can converge on another equilibrium (a link turned round); such a
+    state continues no path. A spurious state returned once per step is refused and the step cut
+    (the range and the curve are those of the true solver); one returned every time past u = 0.2 rad
+    ends the range there (validation-converged fails) instead of entering the curves."""
+    from memsyn_cli.validation import frame
+
+    spec, design = fourbar
+    real = frame.Device.solve
+    ref = validate(spec, design, steps=8)
+    seen = set()
+
+    def spun(state):
+        q = state.q.copy()
+        q[2::3] += 1.0  # every body turned by a radian: an equilibrium of another branch
+        return dataclasses.replace(state, q=q)
+
+    def once(self, u, q0, lam0, **kw):
+        st = real(self, u, q0, lam0, **kw)
+        key = round(float(u[0]), 12)
+        if st is None or abs(u[0]) < 0.2 or key in seen:
+            return st
+        seen.add(key)
+        return spun(st)
+
+    monkeypatch.setattr(frame.Device, "solve", once)
+    v = validate(spec, design, steps=8)
+    assert v.converged and v.input_range_deg == ref.input_range_deg
+    np.testing.assert_allclose(v.curves["output_rotation_deg"]["device"], ref.curves["output_rotation_deg"]["device"],
+                               atol=1e-6)
+
+    def always(self, u, q0, lam0, **kw):
+        st = real(self, u, q0, lam0, **kw)
+        return st if st is None or abs(u[0]) < 0.2 else spun(st)
+
+    monkeypatch.setattr(frame.Device, "solve", always)
+    v = validate(spec, design, steps=8)
+    assert not v.converged and v.input_range_deg[1] < math.degrees(0.2) + 1e-9
+    assert max(abs(x) for x in v.curves["output_rotation_deg"]["device"]) < 90
 
 
 def _target_on_prb(v):

@@ -18,7 +18,8 @@ from memsyn_cli.prb import PrbLinkage
 from memsyn_cli.validation import frame as fr
 from memsyn_cli.validation.model import Contact, HingeValidation, Validation
 
-MAX_CUTS = 6  # a step whose Newton iteration fails is halved up to this many times
+MAX_CUTS = 6  # a step whose Newton iteration fails (or jumps) is halved up to this many times
+JUMP_RAD = 0.1  # a step may turn a body by at most this much more (or less) than it turns its PRB link
 
 
 @dataclass(frozen=True)
@@ -200,12 +201,28 @@ def _advance(m: Model, hist: list[Sample], t: float, cuts: int = 0) -> Sample | 
         guesses.insert(0, _extrapolate(hist, t))
     for q0, l0 in guesses:
         st = m.device.solve(u, q0, l0)
-        if st is not None:
+        if st is not None and _continuous(m, last, q_prb, st):
             return Sample(t, q_prb, u, st)
     if cuts >= MAX_CUTS:
         return None
     mid = _advance(m, hist, 0.5 * (last.t + t), cuts + 1)
     return None if mid is None else _advance(m, (hist + [mid])[-4:], t, cuts + 1)
+
+
+def _continuous(m: Model, last: Sample, q_prb, st: fr.State) -> bool:
+    """Whether a converged state continues the path marched so far: Newton from a far guess may
+    land on another equilibrium (a link spun round, a beam snapped through), which is then no
+    point of this motion. Over one step each body turns as its PRB link does, give or take what
+    the compliance adds; a departure of JUMP_RAD (5.7°, against steps of about 1.6°) in one step
+    is a jump, and the step is cut instead. A jump that survives every cut ends the march
+    (validation-converged fails): the device snaps there."""
+    b = m.bodies
+    for k in range(b.n):
+        dev = b.angle(st.q, k) - b.angle(last.state.q, k)
+        prb = b.angle(q_prb, k) - b.angle(last.q_prb, k)
+        if not abs(dev - prb) <= JUMP_RAD:
+            return False
+    return True
 
 
 # ------------------------------------------------------------------------------------------ measures
