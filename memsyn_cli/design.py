@@ -112,11 +112,9 @@ def load(path) -> Design:
     import json
     from pathlib import Path
 
-    import yaml
     from pydantic import ValidationError
 
     from memsyn_cli.errors import InputError
-    from memsyn_cli.spec.loader import line_map, line_of
 
     path = Path(path)
     try:
@@ -136,20 +134,31 @@ def load(path) -> Design:
         raise InputError("invalid JSON: nested too deeply to be a design.json", "", str(path), 1) from None
     except json.JSONDecodeError as exc:
         raise InputError(f"invalid JSON: {exc.msg} (column {exc.colno})", "", str(path), exc.lineno) from None
-    except _Constant as exc:
-        raise InputError(f"{exc.args[0]} is not a finite number", "", str(path), _line_of_token(text, exc.args[0])) from None
+    except _Constant as exc:  # name the field: read again with the constants allowed, find the first
+        field = _non_finite(json.loads(text), "").removeprefix(".") if len(text) < 5_000_000 else ""
+        raise InputError(f"{exc.args[0]} is not a finite number", field or "design", str(path),
+                         _line_of_field(text, field) or _line_of_token(text, exc.args[0])) from None
     except ValidationError as exc:
         e = exc.errors(include_url=False)[0]
         field, msg = ".".join(map(str, e["loc"])), e["msg"].removeprefix("Value error, ")
         if not field and ": " in msg:  # a cross-reference check names its own field
             field, msg = msg.split(": ", 1)
-        line = None
-        if len(text) < 5_000_000:  # the line map of a huge file is not worth its time
-            try:
-                line = line_of(line_map(yaml.compose(text)), field)
-            except (yaml.YAMLError, RecursionError):
-                line = None
-        raise InputError(f"not a valid memsyn design.json: {msg}", field or "design", str(path), line or 1) from None
+        raise InputError(f"not a valid memsyn design.json: {msg}", field or "design", str(path),
+                         _line_of_field(text, field) or 1) from None
+
+
+def _line_of_field(text: str, field: str) -> int | None:
+    """The line of a dotted field in a JSON text (JSON is YAML: the spec loader's line map serves)."""
+    import yaml
+
+    from memsyn_cli.spec.loader import line_map, line_of
+
+    if not field or len(text) >= 5_000_000:  # the line map of a huge file is not worth its time
+        return None
+    try:
+        return line_of(line_map(yaml.compose(text)), field)
+    except (yaml.YAMLError, RecursionError):
+        return None
 
 
 class _Constant(ValueError):
