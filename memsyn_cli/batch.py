@@ -14,6 +14,8 @@ command modules (``commands/synth.py``, ``commands/hinge.py``) as ``work(task) -
 
 from __future__ import annotations
 
+import contextlib
+import functools
 import hashlib
 import importlib
 import json
@@ -28,7 +30,9 @@ from typing import Any, Callable, Iterable, Iterator
 from memsyn_cli import __version__
 from memsyn_cli.errors import INTERNAL, InputError, internal_message
 
-STATUS_CODE = {"passed": 0, "failed": 1, "invalid": 2, "crashed": INTERNAL}
+# infeasible: a sweep variant that failed its checks in a sweep whose objective found a best
+# feasible variant; it is a result of the sweep, not a failure of the run (docs/ci.md, Sweeps)
+STATUS_CODE = {"passed": 0, "infeasible": 0, "failed": 1, "invalid": 2, "crashed": INTERNAL}
 KINDS = {"design": "memsyn_cli.commands.synth:work", "hinge": "memsyn_cli.commands.hinge:work"}
 
 
@@ -369,8 +373,7 @@ def tally(results: list[Result], elapsed: float, what: str = "specs") -> str:
     n = {s: sum(r.status == s for r in results) for s in STATUS_CODE}
     skipped = sum(r.skipped for r in results)
     parts = [f"{n['passed']} passed", f"{n['failed']} failed", f"{n['invalid']} invalid"]
-    if n["crashed"]:
-        parts.append(f"{n['crashed']} crashed")
+    parts += [f"{n[s]} {s}" for s in ("infeasible", "crashed") if n[s]]
     return (f"memsyn: {len(results)} {what}: " + ", ".join(parts)
             + f"; {skipped} skipped (unchanged since their last output) in {elapsed:.1f} s")
 
@@ -399,7 +402,7 @@ def junit_xml(results: list[Result], suite: str, elapsed: float) -> str:
     rs = sorted(results, key=lambda r: r.index)
     fails = sum(r.status == "failed" for r in rs)
     errs = sum(r.status in ("invalid", "crashed") for r in rs)
-    skips = sum(r.skipped and r.status == "passed" for r in rs)
+    skips = sum((r.skipped and r.status == "passed") or r.status == "infeasible" for r in rs)
     out = ['<?xml version="1.0" encoding="UTF-8"?>',
            f'<testsuites name="memsyn" tests="{len(rs)}" failures="{fails}" errors="{errs}" skipped="{skips}" '
            f'time="{elapsed:.3f}">',
@@ -414,8 +417,12 @@ def junit_xml(results: list[Result], suite: str, elapsed: float) -> str:
         out.append(head + ">")
         if r.status == "passed":
             out.append('      <skipped message="unchanged since its last output (use --force to rerun)"/>')
+        elif r.status == "infeasible":
+            out.append(f'      <skipped message={quoteattr(r.message)} type="infeasible">'
+                       + escape("\n".join(r.failed_checks)) + "</skipped>")
         elif r.status == "failed":
-            msg = f"{len(r.failed_checks)} check(s) failed" + (" (unchanged since its last output)" if r.skipped else "")
+            msg = (r.message or f"{len(r.failed_checks)} check(s) failed") + (" (unchanged since its last output)"
+                                                                           if r.skipped else "")
             out.append(f'      <failure message={quoteattr(msg)} type="failed-checks">'
                        + escape("\n".join(r.failed_checks)) + "</failure>")
         else:
@@ -543,8 +550,7 @@ def _stored(task: Task, marker: dict) -> Result | None:
 
 def run(kind: str, paths, opts: Options, prepare: Callable[[Path, str, int], Prepared]) -> tuple[int, list[Result]]:
     """Run every spec under `paths`; returns the exit code (the worst) and the results."""
-    from memsyn_cli import sweep as sweeps
-    from memsyn_cli.export.files import foreign_error, marker_of, write_file, write_folder
+    from memsyn_cli.export.files import locked
 
     t0 = time.perf_counter()
     named = discover_named(paths)
@@ -571,6 +577,19 @@ def run(kind: str, paths, opts: Options, prepare: Callable[[Path, str, int], Pre
         if prep.sweep is not None:
             sweep_of[prep.sweep.name] = prep.sweep
         tasks.extend(prep.tasks)
+    with contextlib.ExitStack() as held:
+        if out is not None and tasks:  # one run at a time writes OUT: held from the checks to the summary
+            held.enter_context(locked(out))
+        return _run_tasks(kind, tasks, results, sweep_of, opts, t0)
+
+
+def _run_tasks(kind: str, tasks: list[Task], results: list[Result], sweep_of: dict, opts: Options,
+               t0: float) -> tuple[int, list[Result]]:
+    from memsyn_cli import sweep as sweeps
+    from memsyn_cli.export.files import foreign_error, marker_of, write_file, write_folder
+
+    out = opts.out
+    echo = _Echo(0, opts.quiet, False)
     # every folder name once in this run, and none in the way: checked before anything is written
     seen: dict[str, tuple] = {}  # folder name -> (who claims it, its spec file)
     runnable: list[Task] = []
@@ -610,7 +629,7 @@ def run(kind: str, paths, opts: Options, prepare: Callable[[Path, str, int], Pre
             echo.current(todo[0].name)
         pending = [t.name for t in todo]
         for r in stream:
-            r = _written(r, out, {t.index: t for t in todo}[r.index], write_folder)
+            r = _written(r, out, {t.index: t for t in todo}[r.index], functools.partial(write_folder, lock=False))
             results.append(r)
             pending.remove(r.name)
             echo.step()
@@ -627,9 +646,11 @@ def run(kind: str, paths, opts: Options, prepare: Callable[[Path, str, int], Pre
         mine = sorted((r for r in results if r.sweep == name), key=lambda r: r.index)
         rec, writers = sweeps.report(sw, mine)
         sweep_records.append(rec)
+        relabel, verdict = sweeps.verdict(sw, rec, mine)
+        results = [relabel.get(r.index, r) if r.sweep == name else r for r in results] + ([verdict] if verdict else [])
         if out is not None:
             try:
-                write_folder(out, name, writers, {"sweep": True})
+                write_folder(out, name, writers, {"sweep": True}, lock=False)
             except InputError as err:
                 echo.err(f"error: {err}")
                 results.append(Result(index=-1, name=name, file=sw.file, group=str(Path(sw.file).parent),

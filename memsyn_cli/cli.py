@@ -99,9 +99,13 @@ drc_command.register(app)
 verify_command.register(app)
 
 
-def _terminated(signum, frame):
-    """SIGTERM (CI timeouts, `kill`) unwinds like Ctrl-C: every temporary file is removed on the way."""
-    raise KeyboardInterrupt
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (CI timeouts, `kill`): unwinds like Ctrl-C, so every temporary file is removed on the
+    way (and `except Exception` does not catch it), but the exit code is 128 + 15 = 143 as the
+    convention has it (Ctrl-C: 128 + 2 = 130)."""
+
+
+_INTERRUPTED = "error: interrupted; the outputs written before are intact, nothing is half-written"
 
 
 def main() -> None:
@@ -113,19 +117,26 @@ def main() -> None:
     # Numerical edge cases are judged by the checks and the input bounds; NumPy's own warnings
     # would only add lines to the one-line messages.
     warnings.simplefilter("ignore", RuntimeWarning)
-    signal.signal(signal.SIGTERM, _terminated)
+    got: list[int] = []  # the signal that ended the run: typer turns any KeyboardInterrupt into 130
+
+    def terminated(signum, frame):
+        got.append(signum)
+        raise Terminated
+
+    signal.signal(signal.SIGTERM, terminated)
+    interrupted = lambda: 128 + signal.SIGTERM if got else 130  # noqa: E731
     debug = "--debug" in sys.argv[1:] or bool(os.environ.get("MEMSYN_DEBUG"))
     try:
         rv = app(standalone_mode=False)
     except KeyboardInterrupt:
-        typer.echo("error: interrupted; the outputs written before are intact, nothing is half-written", err=True)
-        sys.exit(130)
+        typer.echo(_INTERRUPTED, err=True)
+        sys.exit(interrupted())
     except Exception as exc:  # click's usage errors: one line, exit 2
         from memsyn_cli.errors import INTERNAL, InputError, internal_message
 
-        if type(exc).__name__ == "Abort":  # click's Ctrl-C
-            typer.echo("error: interrupted; the outputs written before are intact, nothing is half-written", err=True)
-            sys.exit(130)
+        if type(exc).__name__ == "Abort":  # click's Ctrl-C (or our SIGTERM, which it wraps)
+            typer.echo(_INTERRUPTED, err=True)
+            sys.exit(interrupted())
         if isinstance(exc, InputError):  # an output that cannot be written, or input a command did not catch
             typer.echo(f"error: {exc}", err=True)
             sys.exit(2)
@@ -143,5 +154,6 @@ def main() -> None:
         typer.echo(f"error: {exc.format_message()} (see `{cmd} --help`)", err=True)
         sys.exit(getattr(exc, "exit_code", 2))
     if rv == 130:  # typer turns Ctrl-C / SIGTERM (KeyboardInterrupt, after every cleanup ran) into exit 130
-        typer.echo("error: interrupted; the outputs written before are intact, nothing is half-written", err=True)
+        typer.echo(_INTERRUPTED, err=True)
+        rv = interrupted()
     sys.exit(rv if isinstance(rv, int) else 0)

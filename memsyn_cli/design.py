@@ -38,8 +38,13 @@ class Design(BaseModel):
     def _consistent(self):
         """Cross-references a hand-edited design.json could break: every name a link, joint or
         configuration uses must exist; the kinematics block keeps its method's contract."""
+        from memsyn_cli.kinematics import METHODS
         from memsyn_cli.kinematics.reports import check
 
+        method = self.kinematics.get("method")
+        if not isinstance(method, str) or method not in METHODS:  # null, a number, a typo: not a design memsyn wrote
+            raise ValueError(f"kinematics.method: {method!r} is not a synthesis method memsyn knows; "
+                             f"one of {', '.join(METHODS)}")
         try:
             check(self.kinematics)
         except ValueError as exc:  # a ValidationError: name its first field inside `kinematics`

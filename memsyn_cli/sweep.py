@@ -15,6 +15,7 @@ import io
 import itertools
 import json
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from memsyn_cli.errors import InputError
@@ -153,6 +154,34 @@ def report(plan: Plan, results: list) -> tuple[dict, dict[str, bytes]]:
         rec["note"] = f"{obj.field!r} is not a result figure of these designs"
     files = {"sweep.csv": buf.getvalue().encode(), "sweep.json": (json.dumps(rec, indent=2, default=str) + "\n").encode()}
     return rec, files
+
+
+def verdict(plan: Plan, rec: dict, results: list) -> tuple[dict, Any]:
+    """What a sweep's variants mean for the run's exit code (docs/ci.md, *Sweeps*).
+
+    Without an objective every variant is a spec of its own: a failed check fails the run. With
+    one, the sweep is a search: when a best feasible variant exists, the variants that failed
+    their checks are only infeasible (status "infeasible", exit 0) and the sweep passes; when none
+    is feasible the sweep itself fails (a result of its own, exit 1), even if every variant passed
+    its checks and only the constraints ruled them out. Bad input (exit 2) and crashes (exit 3)
+    count whatever the objective: a variant memsyn could not judge is not a judged variant.
+    Returns ({index: relabelled result}, the sweep's own failing result or None)."""
+    from dataclasses import replace
+
+    from memsyn_cli.batch import Result
+
+    obj = plan.sweep.objective
+    if obj is None:
+        return {}, None
+    if rec.get("best") is not None:
+        why = f"infeasible variant of sweep {plan.name} (best: {rec['best']})"
+        return {r.index: replace(r, status="infeasible", code=0, message=f"{why}: {len(r.failed_checks)} check(s) failed")
+                for r in results if r.status == "failed"}, None
+    last = max((r.index for r in results), default=0)
+    msg = (f"sweep {plan.name}: no feasible variant to {obj.sense} {obj.field} among {rec['ran']} "
+           f"({rec['feasible']} feasible)" + (f"; {rec['note']}" if rec.get("note") else ""))
+    return {}, Result(index=last, name=plan.name, file=plan.file, group=str(Path(plan.file).parent), status="failed",
+                      code=1, message=msg, failed_checks=[msg], sweep=plan.name)
 
 
 def line(rec: dict) -> str:

@@ -157,9 +157,11 @@ SWEEP = GOOD.replace("name: t-good", "name: t-sw") + """sweep:
 def test_sweep_table_and_best_variant(tmp_path, cli):
     spec = tmp_path / "sw.yaml"
     spec.write_text(SWEEP)
-    out, sj = tmp_path / "out", tmp_path / "s.json"
-    code, stdout, err = cli("synth", spec, "-o", out, "--formats", "json", "-j", "1", "--summary", sj)
-    assert code == 1, (stdout, err)  # the 4 µm beams drift too far: those variants fail their checks
+    out, sj, jx = tmp_path / "out", tmp_path / "s.json", tmp_path / "j.xml"
+    code, stdout, err = cli("synth", spec, "-o", out, "--formats", "json", "-j", "1", "--summary", sj, "--junit", jx)
+    # the 4 µm beams drift too far: those variants fail their checks, so they are infeasible; the
+    # objective found a best feasible variant, so the sweep (and the run) passes
+    assert code == 0, (stdout, err)
     assert sorted(p.name for p in out.iterdir()) == ["t-sw", "t-sw-000", "t-sw-001", "t-sw-002", "t-sw-003"]
     rows = list(csv.DictReader((out / "t-sw" / "sweep.csv").open()))
     assert [(r["variant"], r["hinges.width_um"], r["process.depth_um"]) for r in rows] == [
@@ -178,6 +180,31 @@ def test_sweep_table_and_best_variant(tmp_path, cli):
     s = json.loads(sj.read_text())
     assert s["sweeps"][0]["best"] == best["variant"]
     assert f"best {best['variant']}" in stdout
+    failed = [r["variant"] for r in rows if r["status"] == "failed"]
+    assert failed and [r["name"] for r in s["specs"] if r["status"] == "infeasible"] == failed
+    assert (s["exit_code"], s["failed"], s["infeasible"]) == (0, 0, len(failed))
+    assert f"{len(failed)} infeasible" in stdout
+    counts, cases = junit(jx)
+    assert counts == {"tests": 4, "failures": 0, "errors": 0, "skipped": len(failed)}
+    assert all(cases[v].find("skipped").get("type") == "infeasible" for v in failed)
+
+
+def test_sweep_without_objective_or_feasible_variant_fails(tmp_path, cli):
+    """Without an objective every variant is a spec: a failed check fails the run. With one that
+    no variant meets, the sweep itself fails (exit 1), though every variant passed its checks."""
+    spec = tmp_path / "sw.yaml"
+    spec.write_text(SWEEP.replace("[3, 4]", "[3, 4.5]").replace("    process.depth_um: [40, 50]\n", "")
+                    .split("  objective:")[0])
+    code, stdout, err = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json", "-j", "1")
+    assert code == 1 and "1 passed, 1 failed" in stdout, (stdout, err)
+    spec.write_text(SWEEP.replace("    hinges.width_um: [3, 4]\n", "").replace("max: 0.815", "max: 0.0001"))
+    jx = tmp_path / "j.xml"
+    code, stdout, err = cli("synth", spec, "-o", tmp_path / "out2", "--formats", "json", "-j", "1", "--junit", jx)
+    assert code == 1 and "2 passed, 1 failed" in stdout, (stdout, err)
+    assert "no feasible variant to maximize hinge_radius_um_min" in stdout
+    counts, cases = junit(jx)
+    assert counts == {"tests": 3, "failures": 1, "errors": 0, "skipped": 0}
+    assert "no feasible variant" in cases["t-sw"].find("failure").get("message")
 
 
 def test_sweep_value_error_names_the_sweep_field(tmp_path, cli):
@@ -231,3 +258,44 @@ def test_types_quiet(cli):
 def test_types_links_must_be_whole(cli, value):
     code, _, err = cli("types", "--dof", "1", "--links", value)
     assert code == 2 and "--links: must be a whole number" in err
+
+
+def _run_on_a_terminal(args: list[str]) -> str:
+    """`memsyn ARGS` with its stdout on a pseudo-terminal; what the terminal received."""
+    import os
+    import pty
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[1]
+    master, slave = pty.openpty()
+    p = subprocess.Popen([sys.executable, "-m", "memsyn_cli", *args], stdout=slave, stderr=subprocess.PIPE,
+                         env=dict(os.environ, PYTHONPATH=str(root), COLUMNS="120", TERM="xterm"))
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            data = os.read(master, 65536)
+        except OSError:  # EIO: the child closed the terminal
+            break
+        if not data:
+            break
+        chunks.append(data)
+    p.wait(300)
+    os.close(master)
+    assert p.returncode == 0, p.stderr.read()
+    return b"".join(chunks).decode("utf-8", "replace")
+
+
+def test_progress_bar_on_a_terminal_plain_lines_in_a_log(tmp_path, cli):
+    """A terminal gets a rich progress bar (the current spec, an ETA); a log gets one plain
+    summary per spec as it finishes; both end with the tally line."""
+    for n in ("t-p1", "t-p2"):
+        (tmp_path / f"{n}.yaml").write_text(fourbar_spec(n))
+    tty = _run_on_a_terminal(["synth", str(tmp_path), "-o", str(tmp_path / "out"), "--formats", "json", "-j", "1"])
+    assert "ETA" in tty and "\x1b[" in tty and "0/2" in tty and "t-p1" in tty, tty[-2000:]
+    assert "memsyn: 2 specs: 2 passed" in tty
+    code, log, _ = cli("synth", tmp_path, "-o", tmp_path / "out", "--formats", "json", "-j", "1", "--force")
+    assert code == 0 and "ETA" not in log and "\x1b[" not in log
+    assert log.count("t-p1: freudenstein") == 1 and f"wrote {tmp_path / 'out' / 't-p2'}/" in log, log
+    assert log.splitlines()[-1].startswith("memsyn: 2 specs: 2 passed")

@@ -169,11 +169,26 @@ def _at(data, path):
     return data
 
 
-@pytest.mark.xfail(reason="found after rebasing onto the NumPy layout model (df3173d): a mutated design.json that export "
-                          "does not refuse or write cleanly; not yet shrunk (issue 12 note)", strict=False)
+@pytest.fixture(scope="module")
+def exported_files(tmp_path_factory, design_data):
+    """The files `export --dxf --gds` writes for the unmutated design (the masks, their layer
+    properties and manifest): what a mutated design that exports must give, no more, no fewer."""
+    from typer.testing import CliRunner
+
+    from memsyn_cli.cli import app
+
+    d = tmp_path_factory.mktemp("clean")
+    (d / "design.json").write_text(json.dumps(design_data))
+    r = CliRunner().invoke(app, ["export", str(d / "design.json"), "--dxf", "--gds", "-o", str(d / "shop")])
+    assert r.exit_code == 0, r.stderr
+    files = sorted(p.name for p in (d / "shop").iterdir())
+    assert {"mask.dxf", "mask.gds"} <= set(files)
+    return files
+
+
 @settings(max_examples=int(os.environ.get("MEMSYN_FUZZ_EXPORT", "25")))
 @given(seed=st.randoms(use_true_random=False), value=VALUES, n=st.integers(1, 3))
-def test_export_of_mutated_design_json(tmp_path_factory, design_data, seed, value, n):
+def test_export_of_mutated_design_json(tmp_path_factory, design_data, exported_files, seed, value, n):
     """A hand-edited design.json: `export` validates it (types, cross-references, finiteness) and
     writes its masks whole, or refuses it with one line; nothing else."""
     from typer.testing import CliRunner
@@ -196,14 +211,15 @@ def test_export_of_mutated_design_json(tmp_path_factory, design_data, seed, valu
     assert r.exception is None or isinstance(r.exception, SystemExit), r.exception
     files = sorted(p.name for p in (d / "shop").iterdir()) if (d / "shop").exists() else []
     if r.exit_code == 0:
-        assert files == ["mask.dxf", "mask.gds"]
+        assert files == exported_files
     else:
         assert r.stderr.startswith("error: ") and r.stderr.count("\n") == 1, r.stderr
         assert files == []
 
 
 @pytest.mark.parametrize("case", ["deep-json", "fifo", "dev-zero", "hinge-joint", "nan-radius", "layer-string",
-                                  "layer-true", "scale-0", "scale-negative"])
+                                  "layer-true", "scale-0", "scale-negative", "method-null", "method-unknown",
+                                  "method-number"])
 def test_export_refuses_bad_design_json(tmp_path, design_data, case, cli):
     p = tmp_path / "design.json"
     d = json.loads(json.dumps(design_data))
@@ -222,6 +238,8 @@ def test_export_refuses_bad_design_json(tmp_path, design_data, case, cli):
             d["layout"]["layers"]["device"]["layer"] = "1"
         elif case == "layer-true":
             d["layout"]["layers"]["device"]["layer"] = True
+        elif case.startswith("method-"):
+            d["kinematics"]["method"] = {"method-null": None, "method-unknown": "freudenstien", "method-number": 3}[case]
         elif case == "scale-0":
             d["scale"] = 0
         else:
@@ -229,6 +247,8 @@ def test_export_refuses_bad_design_json(tmp_path, design_data, case, cli):
         p.write_text(json.dumps(d, allow_nan=True))
     code, _, err = cli("export", p, "--gds", "-o", tmp_path / "shop")
     assert code == 2 and err.startswith(f"error: {p}") and err.count("\n") == 1, err
+    if case.startswith("method-"):
+        assert " kinematics.method: " in err and "freudenstein" in err, err
     assert not (tmp_path / "shop").exists()
 
 

@@ -162,11 +162,13 @@ def old_design(tmp_path):
     return spec, out, before
 
 
-@pytest.mark.parametrize("point", ["render", "staged", "between-renames"])
-def test_sigterm_leaves_old_outputs_intact(old_design, point):
+@pytest.mark.parametrize("point, sig", [("render", "TERM"), ("staged", "TERM"), ("between-renames", "TERM"),
+                                        ("render", "INT"), ("between-renames", "INT")])
+def test_sigterm_leaves_old_outputs_intact(old_design, point, sig):
+    """SIGTERM exits 128 + 15 = 143, Ctrl-C (SIGINT) 128 + 2 = 130; both unwind cleanly."""
     spec, out, before = old_design
-    r = memsyn("synth", spec, "-o", out, "--formats", "json", "-j", "1", env={"MEMSYN_TEST_SIGNAL": f"{point}:TERM"})
-    assert r.returncode == 130, (r.returncode, r.stderr)
+    r = memsyn("synth", spec, "-o", out, "--formats", "json", "-j", "1", env={"MEMSYN_TEST_SIGNAL": f"{point}:{sig}"})
+    assert r.returncode == {"TERM": 143, "INT": 130}[sig], (r.returncode, r.stderr)
     assert "Traceback" not in r.stderr and "interrupted" in r.stderr
     after = tree(out)
     if point == "between-renames":  # SIGTERM waits for the two renames: the new design is whole
@@ -279,3 +281,67 @@ def test_internal_error_exits_3(tmp_path, where, debug):
     else:
         msg = one_error_line(r, 3)
         assert "internal error" in msg and "ZeroDivisionError: injected" in msg and "--debug" in msg
+
+
+# --------------------------------------------------------------------------- one run at a time per OUT
+
+
+HOLD = """import sys, time
+from memsyn_cli.export import files
+with files.locked(sys.argv[1]):
+    print("held", flush=True)
+    time.sleep(120)
+"""
+
+
+def test_a_second_run_on_one_out_is_refused_and_a_killed_holder_leaves_no_lock(tmp_path):
+    out = tmp_path / "out"
+    spec = spec_file(tmp_path, "t-lock")
+    holder = subprocess.Popen([sys.executable, "-c", HOLD, str(out)], stdout=subprocess.PIPE, text=True,
+                              env=dict(os.environ, PYTHONPATH=str(ROOT)))
+    try:
+        assert holder.stdout.readline().strip() == "held"
+        r = memsyn("synth", spec, "-o", out, "--formats", "json", "-j", "1")
+        line = one_error_line(r)
+        assert f"{out} is being written by another memsyn run (pid {holder.pid}); wait" in line, line
+        assert os.listdir(out) == []  # nothing written, nothing left
+    finally:
+        holder.kill()  # SIGKILL: the kernel drops the lock with its holder
+        holder.wait()
+    r = memsyn("synth", spec, "-o", out, "--formats", "json", "-j", "1")
+    assert r.returncode == 0, r.stderr
+    assert sorted(os.listdir(out)) == ["t-lock"]
+
+
+def test_the_lock_is_exclusive_across_processes(tmp_path):
+    with files.locked(tmp_path):
+        files.write_folder(tmp_path, "x", {"a.txt": b"a"}, lock=False)  # the holder writes
+        other = subprocess.run([sys.executable, "-c", "import sys\nfrom memsyn_cli.export import files\n"
+                                "try:\n    files.write_into(sys.argv[1], {'b.txt': b'b'})\n"
+                                "except files.OutputError as e:\n    print(e); sys.exit(7)", str(tmp_path)],
+                               env=dict(os.environ, PYTHONPATH=str(ROOT)), capture_output=True, text=True)
+        assert other.returncode == 7 and "being written by another memsyn run" in other.stdout, other
+    assert sorted(os.listdir(tmp_path)) == ["x"]
+    files.write_into(tmp_path, {"b.txt": b"b"})  # released
+    assert sorted(os.listdir(tmp_path)) == ["b.txt", "x"]
+
+
+def test_export_write_errors_are_one_line(tmp_path, cli, monkeypatch):
+    """`export` too: `-o` below a file, and a disk that fills while the masks are renamed into place."""
+    spec = spec_file(tmp_path, "t-exp")
+    assert cli("synth", spec, "-o", tmp_path / "out", "--formats", "json", "-j", "1")[0] == 0
+    design = tmp_path / "out" / "t-exp" / "design.json"
+    (tmp_path / "f").write_text("x")
+    code, _, err = cli("export", design, "--gds", "-o", tmp_path / "f" / "shop")
+    assert code == 2 and err.startswith("error: ") and "not a folder" in err and err.count("\n") == 1, err
+    real = os.replace
+
+    def full(src, dst, *a, **k):
+        if str(dst).endswith("mask.gds"):
+            raise OSError(28, "No space left on device", str(dst))
+        return real(src, dst, *a, **k)
+
+    monkeypatch.setattr(os, "replace", full)
+    code, _, err = cli("export", design, "--gds", "--dxf", "-o", tmp_path / "shop")
+    assert code == 2 and err.count("\n") == 1 and "No space left on device" in err, err
+    assert [p.name for p in (tmp_path / "shop").iterdir()] in ([], ["mask.dxf"]), list((tmp_path / "shop").iterdir())

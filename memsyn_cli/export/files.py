@@ -14,6 +14,10 @@ The promises (README, *CI and batch runs*):
   destination folder and is renamed into place.
 - folders and files get the user's umask (``tempfile`` would make them 0700 / 0600).
 - any OSError while writing is an :class:`OutputError` (one ``error:`` line, exit 2).
+- one run at a time per output folder: a run holds an advisory lock (``flock`` on the folder
+  itself) while it writes there; a second run is refused (exit 2, naming the holder's PID) instead
+  of racing it (each would take the other's staging folders for an interrupted run's leftovers).
+  The kernel drops the lock when its holder dies: no stale lock survives a kill.
 """
 
 from __future__ import annotations
@@ -112,6 +116,52 @@ def folder_error(out: Path, label: str = "") -> str | None:
                 return f"{label or f'-o {out}'}: {'exists and is' if q == p else f'{q} is'} not a folder"
             break
     return None
+
+
+# --------------------------------------------------------------------------- one run per output folder
+
+
+def _holder(folder: Path) -> str:
+    """Who holds the lock on `folder`, from the kernel's lock table (Linux), in words."""
+    try:
+        st = os.stat(folder)
+        key = f"{os.major(st.st_dev):02x}:{os.minor(st.st_dev):02x}:{st.st_ino}"
+        with open("/proc/locks", encoding="ascii", errors="replace") as fh:
+            for line in fh:
+                f = line.split()
+                if len(f) > 5 and f[1] == "FLOCK" and f[5] == key and f[4] != str(os.getpid()):
+                    return f"pid {f[4]}"
+    except (OSError, ValueError):
+        pass
+    return "a live process"
+
+
+@contextlib.contextmanager
+def locked(folder: Path):
+    """Hold the advisory lock (flock) of output folder `folder` (made if need be) for the block;
+    refuse (OutputError, exit 2) while another live process holds it. The lock is on the folder
+    itself, not on a file in it: nothing to leave behind, and the kernel drops it when its holder
+    dies, so a killed run never leaves a stale lock. Forked workers share their parent's lock."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - not POSIX: no lock
+        yield
+        return
+    folder = Path(folder)
+    _mkdir(folder)
+    with _oserror(folder):
+        fd = os.open(folder, os.O_RDONLY | getattr(os, "O_DIRECTORY", 0))
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            raise OutputError(f"{folder} is being written by another memsyn run ({_holder(folder)}); wait for it to "
+                              "end or choose another -o") from None
+        except OSError:  # a file system without flock: go on unlocked, as before locks
+            pass
+        yield
+    finally:
+        os.close(fd)  # drops the lock
 
 
 # --------------------------------------------------------------------------- the marker
@@ -236,13 +286,19 @@ def _staged(parent: Path, prefix: str, writers: Writers, marker: dict | None) ->
 # --------------------------------------------------------------------------- the writers
 
 
-def write_folder(out: Path, name: str, writers: Writers, marker: dict | None = None) -> Path:
+def write_folder(out: Path, name: str, writers: Writers, marker: dict | None = None, lock: bool = True) -> Path:
     """OUT/<name>/ with exactly these files (and the marker), replacing an earlier one memsyn made,
-    whole or not at all."""
+    whole or not at all. `lock=False`: the caller holds OUT's lock (a batch run, for its length)."""
     out = Path(out)
+    if not lock:
+        return _write_folder(out, name, writers, marker)
+    with locked(out):
+        return _write_folder(out, name, writers, marker)
+
+
+def _write_folder(out: Path, name: str, writers: Writers, marker: dict | None) -> Path:
     final = out / name
-    if out.is_dir():
-        recover(out, name)
+    recover(out, name)
     if (err := foreign_error(out, name)):
         raise err
     tmp = _staged(out, f".{name}.new.", writers, marker)
@@ -272,10 +328,14 @@ def write_into(folder: Path, writers: Writers) -> list[Path]:
     """Write files into an existing or new folder, all or none: each is staged in a temporary
     folder inside `folder` and renamed into place once all exist."""
     folder = Path(folder)
-    if folder.is_dir():
-        for e in folder.glob(".memsyn-*"):  # an interrupted earlier run's staging folder
-            if marker_of(e) is not None:
-                shutil.rmtree(e, ignore_errors=True)
+    with locked(folder):
+        return _write_into(folder, writers)
+
+
+def _write_into(folder: Path, writers: Writers) -> list[Path]:
+    for e in folder.glob(".memsyn-*"):  # an interrupted earlier run's staging folder
+        if marker_of(e) is not None:
+            shutil.rmtree(e, ignore_errors=True)
     tmp = _staged(folder, ".memsyn-", writers, {"staging": True})
     try:
         with _signals_deferred(), _oserror(folder):
