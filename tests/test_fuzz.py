@@ -217,6 +217,26 @@ def test_export_of_mutated_design_json(tmp_path_factory, design_data, exported_f
         assert files == []
 
 
+def test_edited_design_json_exports_whole(tmp_path, design_data, cli):
+    """The case the export fuzz test found (shrunk): an edit export does not read (a leaf of the
+    method's own kinematics record) still exports, and whole — the masks, the KLayout layer
+    properties and the manifest, whose SHA-256 of each file matches the file written."""
+    import hashlib
+
+    d = json.loads(json.dumps(design_data))
+    d["kinematics"]["generated_curve_deg"][0][0] = None
+    p = tmp_path / "design.json"
+    p.write_text(json.dumps(d))
+    code, out, err = cli("export", p, "--dxf", "--gds", "-o", tmp_path / "shop")
+    assert code == 0, err
+    files = sorted(q.name for q in (tmp_path / "shop").iterdir())
+    assert files == ["manifest.json", "mask.dxf", "mask.gds", "mask.lyp"]
+    man = json.loads((tmp_path / "shop" / "manifest.json").read_text())
+    assert sorted(man["files"]) == ["mask.dxf", "mask.gds", "mask.lyp"]
+    for name, rec in man["files"].items():
+        assert hashlib.sha256((tmp_path / "shop" / name).read_bytes()).hexdigest() == rec["sha256"]
+
+
 @pytest.mark.parametrize("case", ["deep-json", "fifo", "dev-zero", "hinge-joint", "nan-radius", "layer-string",
                                   "layer-true", "scale-0", "scale-negative", "method-null", "method-unknown",
                                   "method-number"])

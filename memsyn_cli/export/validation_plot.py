@@ -91,8 +91,12 @@ def draw(design, path) -> None:
     polys = []
     if design.layout is not None and "device" in design.layout.layers:
         polys = [(p.tag, np.asarray(p.exterior)) for p in design.layout.layers["device"].polygons]
-    for tag, pts in polys:
-        ax.fill(pts[:, 0], pts[:, 1], color="0.8", lw=0)
+    if polys:  # one collection, not an artist per polygon: the same pixels, a fraction of the time
+        from matplotlib.collections import PolyCollection
+
+        ax.add_collection(PolyCollection([pts for _, pts in polys], facecolors="0.8", edgecolors="none",
+                                         linewidths=0), autolim=True)
+        ax.autoscale_view()
     ax.plot([], [], "s", color="0.8", label="drawn (undeformed)")
     ends = [v.shapes["steps"][0], v.shapes["steps"][-1]]
     for col, i in zip(DEFORMED, ends):
