@@ -1,8 +1,10 @@
-"""The `memsyn` entry point: answers `--version` and `schema` without loading the CLI framework.
+"""The `memsyn` entry point: answers `--version`, `--help` and `schema` without loading the CLI framework.
 
-`--version` needs nothing; `schema` is a pure function of memsyn's own code, so its text is cached
-under ``$MEMSYN_CACHE_DIR`` (default ``$XDG_CACHE_HOME/memsyn`` or ``~/.cache/memsyn``), keyed by
-the hash of memsyn's source: any change to memsyn, a description included, makes a new entry.
+`--version` needs nothing; `schema` and the top-level `--help` are pure functions of memsyn's own
+code (and, for the help, of the program name and the terminal width click wraps it to), so their
+text is cached under ``$MEMSYN_CACHE_DIR`` (default ``$XDG_CACHE_HOME/memsyn`` or
+``~/.cache/memsyn``), keyed by the hash of memsyn's source: any change to memsyn, a description
+included, makes a new entry. The first call after a change writes it, as typer produced it.
 Everything else goes to the typer app (memsyn_cli.cli), itself light (no rich formatter, heavy
 modules imported inside commands).
 """
@@ -43,12 +45,80 @@ def schema_text(kind: str) -> str:
     return text
 
 
+def _cached(name: str, make) -> str:
+    from memsyn_cli.batch import source_fingerprint
+
+    cached = _cache_dir() / f"{name}-{source_fingerprint()[:20]}.txt"
+    try:
+        return cached.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError):
+        pass
+    text = make()
+    try:
+        from memsyn_cli.export.files import write_file
+
+        write_file(cached, text)
+    except Exception:  # noqa: BLE001 - a cache that cannot be written is only slower
+        pass
+    return text
+
+
+def _prog_name() -> str:
+    """The program name click shows in `Usage:` (its _detect_program_name, without importing click)."""
+    path = sys.argv[0] if sys.argv else ""
+    pkg = getattr(sys.modules.get("__main__"), "__package__", None)
+    if not pkg:
+        return os.path.basename(path)
+    name = os.path.splitext(os.path.basename(path))[0]
+    return "python -m " + (pkg if name == "__main__" else f"{pkg}.{name}").lstrip(".")
+
+
+def _columns() -> int:
+    """The width click wraps help to depends only on min(terminal columns, 80) (shutil's rules)."""
+    try:
+        cols = int(os.environ.get("COLUMNS", "0"))
+    except ValueError:
+        cols = 0
+    if cols <= 0:
+        try:
+            cols = os.get_terminal_size(sys.__stdout__.fileno()).columns
+        except (AttributeError, ValueError, OSError):
+            cols = 80
+    return min(cols or 80, 80)
+
+
+def help_text() -> str:
+    """`memsyn --help`'s output, from the cache when memsyn's code, the name and the width are unchanged."""
+    prog, cols = _prog_name(), _columns()
+
+    def make() -> str:
+        import contextlib
+        import io
+
+        from memsyn_cli.cli import app
+
+        buf = io.StringIO()
+        with contextlib.redirect_stdout(buf):
+            try:
+                app(["--help"], prog_name=prog, standalone_mode=False)
+            except SystemExit:
+                pass
+        return buf.getvalue()
+
+    import hashlib
+
+    return _cached(f"help-{cols}-{hashlib.sha256(prog.encode()).hexdigest()[:12]}", make)
+
+
 def main() -> None:
     args = sys.argv[1:]
     if args == ["--version"]:
         from memsyn_cli import __version__
 
         sys.stdout.write(f"memsyn {__version__}\n")
+        sys.exit(0)
+    if args == ["--help"]:
+        sys.stdout.write(help_text())
         sys.exit(0)
     if args[:1] == ["schema"] and len(args) <= 2 and all(not a.startswith("-") for a in args):
         kind = args[1] if len(args) == 2 else "design"

@@ -299,3 +299,28 @@ def test_progress_bar_on_a_terminal_plain_lines_in_a_log(tmp_path, cli):
     assert code == 0 and "ETA" not in log and "\x1b[" not in log
     assert log.count("t-p1: freudenstein") == 1 and f"wrote {tmp_path / 'out' / 't-p2'}/" in log, log
     assert log.splitlines()[-1].startswith("memsyn: 2 specs: 2 passed")
+
+
+def test_help_from_the_cache_is_typers_help(tmp_path):
+    """`memsyn --help` is answered from a cache keyed by memsyn's source hash, the program name and
+    the width click wraps to; what it prints is what typer prints (`--debug --help` bypasses it)."""
+    import os
+    import subprocess
+    import sys
+
+    root = Path(__file__).resolve().parents[1]
+
+    def run(*args, columns="80"):
+        env = dict(os.environ, PYTHONPATH=str(root), MEMSYN_CACHE_DIR=str(tmp_path / "cache"), COLUMNS=columns)
+        r = subprocess.run([sys.executable, "-m", "memsyn_cli", *args], capture_output=True, text=True, env=env)
+        assert r.returncode == 0, r.stderr
+        return r.stdout
+
+    typer_help = run("--debug", "--help")
+    assert run("--help") == typer_help  # a miss: made by typer, cached
+    assert len(list((tmp_path / "cache").iterdir())) == 1
+    assert run("--help") == typer_help  # a hit
+    assert typer_help.startswith("Usage: python -m memsyn_cli [OPTIONS] COMMAND") and "synth" in typer_help
+    narrow = run("--help", columns="60")
+    assert narrow == run("--debug", "--help", columns="60") != typer_help
+    assert len(list((tmp_path / "cache").iterdir())) == 2
