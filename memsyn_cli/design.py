@@ -156,13 +156,16 @@ def _line_of_field(text: str, field: str) -> int | None:
     """The line of a dotted field in a JSON text (JSON is YAML: the spec loader's line map serves)."""
     import yaml
 
+    from memsyn_cli.errors import InputError
     from memsyn_cli.spec.loader import line_map, line_of
 
     if not field or len(text) >= 5_000_000:  # the line map of a huge file is not worth its time
         return None
-    try:
-        return line_of(line_map(yaml.compose(text)), field)
-    except (yaml.YAMLError, RecursionError):
+    if "\n" not in text.rstrip():  # compact JSON: every field is on line 1 (no need to compose megabytes)
+        return 1
+    try:  # libyaml's composer where PyYAML has it: the pure-Python one takes ~10 s a megabyte
+        return line_of(line_map(yaml.compose(text, Loader=getattr(yaml, "CSafeLoader", yaml.SafeLoader))), field)
+    except (yaml.YAMLError, RecursionError, InputError):  # InputError: a key given twice
         return None
 
 
