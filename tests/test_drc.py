@@ -177,3 +177,32 @@ def test_agrees_with_klayout_on_seeded_shapes():
         ks = reg.space_check(round((RULES.min_trench_um - RULES.grace_um) * 1000)).count()
         assert bool(kw) == any(v.rule == "width" for v in r.violations)
         assert bool(ks) == any(v.rule in ("space", "notch") for v in r.violations)
+
+
+def test_grid_candidates_hold_every_near_pair():
+    """The grid of cells misses no pair: against all pairs by brute force, on random short and long
+    edges (cells 2 × the distance wide; edges up to 40 × the distance long, crossing many cells)."""
+    rng = np.random.default_rng(7)
+    n, d = 700, 2.0
+    a = rng.uniform(0, 60, (n, 2))
+    ln = np.where(rng.random(n) < 0.1, rng.uniform(0, 80, n), rng.uniform(0, 3, n))
+    t = rng.uniform(0, 2 * math.pi, n)
+    b = a + ln[:, None] * np.c_[np.cos(t), np.sin(t)]
+    u = (b - a) / np.maximum(ln, 1e-12)[:, None]
+    pairs = [(min(i, j), max(i, j)) for ii, jj in drc._near_pairs(a, b, u, d) for i, j in zip(ii.tolist(), jj.tolist())]
+    got = set(pairs)
+    i, j = np.triu_indices(n, 1)
+    dist, _ = drc._segment_distance(a[i], b[i], a[j], b[j])
+    sec = (np.floor((np.arctan2(u[:, 1], u[:, 0]) + math.pi) / (math.pi / 4)).astype(int)) % 8
+    apart = np.minimum((sec[i] - sec[j]) % 8, (sec[j] - sec[i]) % 8) >= 2
+    want = {(int(x), int(y)) for x, y in zip(i[(dist < d) & apart], j[(dist < d) & apart])}
+    assert want and want <= got
+    assert len(pairs) == len(got)  # each pair once
+
+
+def test_clockwise_input_is_judged_like_counter_clockwise():
+    """Rings are oriented from their area's sign: a clockwise thin beam is still a width violation
+    (silicon between its edges), not a space one."""
+    cw = np.array([(0, 0), (0, 2.5), (100, 2.5), (100, 0)], float)
+    lay = {"device": [(cw, [], "")]}
+    assert {v.rule for v in drc.check(lay, RULES).violations} == {"width"}

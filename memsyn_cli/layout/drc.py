@@ -17,13 +17,15 @@ with each other (antiparallel trench walls make 0°) and each lies, at least in 
 the other (inside the silicon for width, outside for space); their distance is the distance of the
 nearest points. A check passes at limit - grace, the grace being the arc chord tolerance + 1 nm.
 Adjacent edges (a corner) are the `acute-angle` rule; KLayout reports them as width or space at
-distance 0. Candidate pairs come from one STRtree query (shapely 2, vectorised).
+distance 0. Candidate pairs come from a uniform grid of cells in numpy (no geometry per edge), the
+exact tests are vectorised over them.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from operator import itemgetter
 
 import numpy as np
 import shapely
@@ -99,12 +101,18 @@ def outline_vertices(exterior: np.ndarray, holes: list[np.ndarray]) -> int:
 # ---------------------------------------------------------------- merged silicon
 
 def merge(polygons) -> list[Polygon]:
-    """The union of the polygons, as a list of bodies (exterior counter-clockwise, holes clockwise)."""
+    """The union of the polygons, as a list of bodies (ring orientation as GEOS leaves it: `edges_of`
+    orients every ring)."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
-    arr = shapely.get_parts(np.asarray([p for p in polygons if not p.is_empty], dtype=object))
-    arr = arr[[isinstance(g, Polygon) and not g.is_empty for g in arr]] if len(arr) else arr
+    arr = polygons if isinstance(polygons, np.ndarray) else np.asarray(list(polygons), dtype=object)
+    if not len(arr):
+        return []
+    arr = arr[~shapely.is_empty(arr)]
+    if len(arr) and (shapely.get_type_id(arr) != 3).any():  # multipolygons, collections (make_valid)
+        arr = shapely.get_parts(arr)
+        arr = arr[(shapely.get_type_id(arr) == 3) & ~shapely.is_empty(arr)]
     if not len(arr):
         return []
     # only polygons that touch need a union: group them first (GEOS's union of many disjoint
@@ -120,39 +128,64 @@ def merge(polygons) -> list[Polygon]:
     for group in (np.split(order, cuts) if len(order) else []):
         u = shapely.union_all(arr[group])
         parts += [g for g in getattr(u, "geoms", [u]) if isinstance(g, Polygon) and not g.is_empty]
-    return list(shapely.orient_polygons(np.asarray(parts, dtype=object)))
+    return parts
 
 
-def _rings(bodies: list[Polygon]):
-    """Every ring's vertices (without the closing repeat): coords, the ring of each vertex, the
-    body of each ring (vectorised through shapely's ragged arrays)."""
-    if not bodies:
-        return np.zeros((0, 2)), np.zeros(0, int), np.zeros(0, int), np.zeros(1, int)
-    _, coords, (ring_off, geom_off) = shapely.to_ragged_array(np.asarray(bodies, dtype=object))
-    n_ring = len(ring_off) - 1
-    ring_len = np.diff(ring_off)
-    keep = np.ones(len(coords), bool)
-    keep[ring_off[1:] - 1] = False  # the closing repeat
-    coords = coords[keep]
-    lens = ring_len - 1
-    ring_of_vertex = np.repeat(np.arange(n_ring), lens)
-    body_of_ring = np.repeat(np.arange(len(geom_off) - 1), np.diff(geom_off))
-    starts = np.r_[0, np.cumsum(lens)]
-    return coords, ring_of_vertex, body_of_ring, starts
+@dataclass(frozen=True)
+class Edges:
+    """Every edge of the merged bodies with the silicon on its left (exteriors counter-clockwise,
+    holes clockwise): start a, end b, the body it bounds, the next edge of its ring."""
+
+    a: np.ndarray
+    b: np.ndarray
+    owner: np.ndarray
+    nxt: np.ndarray
 
 
-def _edges(bodies: list[Polygon]):
-    """Every edge of the bodies: start, end, body index, and the index of the next edge of its ring
-    (for adjacency)."""
-    coords, ring, body_of_ring, starts = _rings(bodies)
-    if len(coords) == 0:
+def edges_of(bodies) -> Edges:
+    """The bodies' edges, vectorised over shapely's coordinate arrays; each ring oriented by the sign
+    of its shoelace area (no polygon rebuilt)."""
+    if not len(bodies):
         z = np.zeros((0, 2))
-        return z, z, np.zeros(0, int), np.zeros(0, int)
+        return Edges(z, z, np.zeros(0, int), np.zeros(0, int))
+    arr = np.asarray(bodies, dtype=object)
+    coords = shapely.get_coordinates(arr)  # every ring closed, exterior first, in order
+    nh = shapely.get_num_interior_rings(arr)
+    ring_len = shapely.get_num_coordinates(arr)  # a polygon without holes: its one ring
+    if nh.any():
+        ring_len = ring_len.astype(np.int64)
+        per = np.ones(len(arr), np.int64)
+        per[nh > 0] = nh[nh > 0] + 1
+        lens_h = shapely.get_num_coordinates(shapely.get_rings(arr[nh > 0]))
+        ring_len = np.repeat(ring_len, per)
+        ring_len[np.repeat(nh > 0, per)] = lens_h
+        geom_off = np.r_[0, np.cumsum(per)]
+    else:
+        geom_off = np.arange(len(arr) + 1)
+    ring_off = np.r_[0, np.cumsum(ring_len)]
+    n_ring = len(ring_off) - 1
+    last = ring_off[1:] - 1  # the closing repeat of each ring
+    x, y = coords[:, 0], coords[:, 1]
+    cross = np.zeros(len(coords))
+    cross[:-1] = x[:-1] * y[1:] - x[1:] * y[:-1]
+    cross[last] = 0.0  # no term from one ring into the next
+    area2 = np.add.reduceat(cross, ring_off[:-1])
+    exterior = np.zeros(n_ring, bool)
+    exterior[geom_off[:-1]] = True
+    flip = np.where(exterior, area2 < 0, area2 > 0)
+    keep = np.ones(len(coords), bool)
+    keep[last] = False
+    coords = coords[keep]
+    lens = np.diff(ring_off) - 1
+    starts = np.r_[0, np.cumsum(lens)]
     k = np.arange(len(coords))
+    if flip.any():  # reverse those rings in place: vertex s + m -> s + n - 1 - m
+        s, n = np.repeat(starts[:-1], lens), np.repeat(lens, lens)
+        coords = coords[np.where(np.repeat(flip, lens), 2 * s + n - 1 - k, k)]
     nxt = k + 1
-    last = starts[1:] - 1
-    nxt[last] = starts[:-1]
-    return coords, coords[nxt], body_of_ring[ring], nxt
+    nxt[starts[1:] - 1] = starts[:-1]
+    body_of_ring = np.repeat(np.arange(len(geom_off) - 1), np.diff(geom_off))
+    return Edges(coords, coords[nxt], np.repeat(body_of_ring, lens), nxt)
 
 
 def _front(p0, d, q):
@@ -185,42 +218,79 @@ def _segment_distance(a1, b1, a2, b2):
     return d, (near_p + near_q) / 2
 
 
-BUCKETS = 8  # edge directions in 45° sectors: only sectors more than 90° apart can hold a checked pair
-CHUNK = 2_000_000  # candidate pairs filtered at a time
+CHUNK = 250_000  # candidate pairs tested at a time (temporaries that stay in cache)
+CELL = 2.0  # grid cell, in units of the search distance (measured best on 100k squares)
+BUCKETS = 8  # edge directions in 45° sectors: only sectors 90° or more apart can hold a checked pair
 
 
-def edge_pairs(bodies: list[Polygon], distance: float):
+def _near_pairs(a, b, u, distance):
+    """Candidate edge pairs (i, j) of direction sectors 90° or more apart (neighbours along one
+    smooth outline never are) whose bounding boxes, each grown by `distance` / 2, overlap: a
+    superset of the pairs nearer than `distance` that can face each other. From a uniform grid of
+    cells 2 × `distance` wide (numpy only, no geometry per edge): each box is listed in every cell it
+    touches, by cell and sector; a pair is yielded once, from the cell that holds the lower-left
+    corner of the two boxes' overlap (a point of both boxes, so both are listed there; its cell is
+    the larger of the two boxes' lower-left cells, in integers)."""
+    sector = (np.floor((np.arctan2(u[:, 1], u[:, 0]) + math.pi) / (2 * math.pi / BUCKETS)).astype(np.int64)) % BUCKETS
+    h = distance / 2
+    lo, hi = np.minimum(a, b) - h, np.maximum(a, b) + h
+    cell = CELL * distance
+    origin = lo.min(axis=0)
+    c0 = np.floor((lo - origin) / cell).astype(np.int64)
+    c1 = np.floor((hi - origin) / cell).astype(np.int64)
+    nx, ny = c1[:, 0] - c0[:, 0] + 1, c1[:, 1] - c0[:, 1] + 1
+    nc = nx * ny
+    edge = np.repeat(np.arange(len(a)), nc)
+    m = np.arange(len(edge)) - np.repeat(np.cumsum(nc) - nc, nc)
+    width = int(c1[:, 1].max()) + 1
+    key = (c0[edge, 0] + m % nx[edge]) * width + c0[edge, 1] + m // nx[edge]
+    skey = key * BUCKETS + sector[edge]
+    order = np.argsort(skey, kind="stable")
+    key, skey, edge = key[order], skey[order], edge[order]
+    box = np.c_[lo, -hi][edge]  # per listing, in (cell, sector) order: overlap is max(lo) <= min(hi)
+    corner = c0[edge]
+    s = sector[edge]
+    for dk in range(2, BUCKETS // 2 + 1):  # each unordered pair of sectors 2..4 apart once
+        mine = np.nonzero(s < BUCKETS // 2)[0] if dk == BUCKETS // 2 else np.arange(len(edge))
+        want = key[mine] * BUCKETS + (s[mine] + dk) % BUCKETS
+        first = np.searchsorted(skey, want, side="left")
+        cnt = np.searchsorted(skey, want, side="right") - first
+        done = np.r_[0, np.cumsum(cnt)]
+        cuts = np.unique(np.searchsorted(done, np.arange(0, done[-1], CHUNK), side="right") - 1)
+        for s0, s1 in zip(cuts, np.r_[cuts[1:], len(mine)]):
+            c = cnt[s0:s1]
+            n = int(c.sum())
+            if not n:
+                continue
+            at = np.repeat(np.arange(s0, s1), c)
+            src = mine[at]
+            dst = first[at] + (np.arange(n) - np.repeat(np.cumsum(c) - c, c))
+            mx = np.maximum(box[src], box[dst])
+            keep = (mx[:, 0] <= -mx[:, 2]) & (mx[:, 1] <= -mx[:, 3])
+            src, dst = src[keep], dst[keep]
+            here = np.maximum(corner[src], corner[dst])
+            keep = here[:, 0] * width + here[:, 1] == key[src]
+            yield edge[src[keep]], edge[dst[keep]]
+
+
+def edge_pairs(e: Edges, distance: float):
     """Pairs of non-adjacent edges nearer than `distance` that make less than 90° with each other
     and face each other: (i, j, dist, inside, xy) with `inside` True for a pair facing across silicon
-    (width), False across a trench (space/notch), xy the midpoint of their nearest points; and the
-    bodies' edges (a, b, owner). Candidates come from STRtree box queries between direction sectors
-    more than 90° apart (neighbours along one smooth outline never are), filtered with numpy."""
-    a, b, owner, nxt = _edges(bodies)
+    (width), False across a trench (space/notch), xy the midpoint of their nearest points.
+    Candidates come from a grid of cells (`_near_pairs`), then numpy filters them exactly."""
+    a, b, nxt = e.a, e.b, e.nxt
     empty = (np.zeros(0, int), np.zeros(0, int), np.zeros(0), np.zeros(0, bool), np.zeros((0, 2)))
     if len(a) == 0:
-        return empty, (a, b, owner)
+        return empty
     d = b - a
     ln = np.hypot(d[:, 0], d[:, 1])
     u = d / np.where(ln > 0, ln, 1)[:, None]
-    sector = (np.floor((np.arctan2(u[:, 1], u[:, 0]) + math.pi) / (2 * math.pi / BUCKETS)).astype(int)) % BUCKETS
-    lo, hi = np.minimum(a, b), np.maximum(a, b)
-    boxes = shapely.box(lo[:, 0], lo[:, 1], hi[:, 0], hi[:, 1])
-    grown = shapely.box(lo[:, 0] - distance, lo[:, 1] - distance, hi[:, 0] + distance, hi[:, 1] + distance)
-    members = [np.nonzero(sector == k)[0] for k in range(BUCKETS)]
-    trees = [shapely.STRtree(boxes[m]) if len(m) else None for m in members]
     out = [[] for _ in range(5)]
-    for k in range(BUCKETS):
-        for dk in range(2, BUCKETS // 2 + 1):  # sectors 2..4 ahead: each unordered pair of sectors once
-            kk = (k + dk) % BUCKETS
-            if dk == BUCKETS // 2 and kk < k or trees[kk] is None or not len(members[k]):
-                continue
-            qi, qj = trees[kk].query(grown[members[k]])
-            for s0 in range(0, len(qi), CHUNK):
-                i, j = members[k][qi[s0:s0 + CHUNK]], members[kk][qj[s0:s0 + CHUNK]]
-                _filter(i, j, a, b, u, nxt, distance, out)
+    for qi, qj in _near_pairs(a, b, u, distance):
+        _filter(qi, qj, a, b, u, nxt, distance, out)
     if not out[0]:
-        return empty, (a, b, owner)
-    return tuple(np.concatenate(x) for x in out), (a, b, owner)
+        return empty
+    return tuple(np.concatenate(x) for x in out)
 
 
 def _filter(i, j, a, b, u, nxt, distance, out) -> None:
@@ -256,9 +326,9 @@ def _cluster(rule: str, values, limit: float, xy, detail: str, cell: float) -> l
     return out
 
 
-def _acute(bodies: list[Polygon]):
+def _acute(e: Edges):
     """Corners under 90°: (angle_deg, x, y, on_silicon) for every such vertex."""
-    a, b, _, nxt = _edges(bodies)
+    a, b, nxt = e.a, e.b, e.nxt
     if len(a) == 0:
         return []
     prev = np.empty_like(nxt)
@@ -279,8 +349,9 @@ def silicon_rules(bodies: list[Polygon], rules: Rules) -> list[Violation]:
     w = rules.min_line_um - rules.grace_um
     open_min = rules.depth_um / rules.max_aspect - rules.grace_um  # the narrowest opening the etch clears
     reach = max(g, w, open_min)
-    (i, j, dist, inside, xy), (a, b, owner) = edge_pairs(bodies, reach)
-    same = owner[i] == owner[j]
+    e = edges_of(bodies)
+    i, j, dist, inside, xy = edge_pairs(e, reach)
+    same = e.owner[i] == e.owner[j]
     for rule, mask, limit in (("width", inside & (dist < w), rules.min_line_um),
                               ("notch", ~inside & same & (dist < g), rules.min_trench_um),
                               ("space", ~inside & ~same & (dist < g), rules.min_trench_um)):
@@ -290,7 +361,7 @@ def silicon_rules(bodies: list[Polygon], rules: Rules) -> list[Violation]:
         ratio = rules.depth_um / np.maximum(dist[m], 1e-9)
         out += _cluster("aspect-ratio", ratio, rules.max_aspect, xy[m],
                         f"{rules.depth_um:g} µm deep: the etch clears {rules.max_aspect:g}:1", rules.min_trench_um)
-    for ang, x, y, convex in _acute(bodies):
+    for ang, x, y, convex in _acute(e):
         out.append(Violation("acute-angle", ang, 90.0, x, y, "silicon corner" if convex else "trench corner"))
     arr = np.asarray(bodies, dtype=object)
     if len(arr):
@@ -325,69 +396,86 @@ def _written_vertices(item) -> int:
         return outline_vertices(np.asarray(ext), [np.asarray(h) for h in holes])
 
 
+def _as_ring(r) -> np.ndarray:
+    r = np.asarray(r, float)
+    return r if r.ndim == 2 and r.shape[1:] == (2,) else r.reshape(-1, 2)
+
+
 def _layer_rules(items, rules: Rules, name: str):
-    """The per-polygon rules of one layer, vectorised: (violations, polygons as shapely objects)."""
+    """The per-polygon rules of one layer, vectorised over one concatenated vertex array:
+    (violations, the polygons as a shapely array, vertex count)."""
     out: list[Violation] = []
-    rings, ring_poly = [], []
-    for k, (ext, holes, _) in enumerate(items):
-        for r in (ext, *holes):
-            rings.append(np.asarray(r, float).reshape(-1, 2))
-            ring_poly.append(k)
-    if not rings:
-        return out, []
-    lens = np.array([len(r) for r in rings])
-    ring_poly = np.asarray(ring_poly)
-    coords = np.concatenate(rings)
+    if not items:
+        return out, np.empty(0, dtype=object), 0
+    nh = np.array(list(map(len, map(itemgetter(1), items))), np.int64)
+    rings = list(map(itemgetter(0), items))
+    if nh.any():  # each polygon's rings in order: exterior, then its holes
+        rings = [r for it in items for r in (it[0], *it[1])]
+    lens = np.array(list(map(len, rings)), np.int64)
+    ring_poly = np.repeat(np.arange(len(items)), nh + 1)
+    try:
+        coords = np.concatenate(rings).astype(float, copy=False)
+        if coords.ndim != 2 or coords.shape[1] != 2:
+            raise ValueError
+    except ValueError:  # a ragged or empty ring: one at a time
+        coords = np.concatenate([_as_ring(r) for r in rings])
     where = lambda k: f"{name}/{items[k][2] or k}"  # noqa: E731
     first = np.r_[0, np.cumsum(lens)[:-1]]
+    ext_idx = np.r_[0, np.cumsum(nh + 1)[:-1]]  # each polygon's exterior ring
     # vertices as written: each hole joins by a keyhole (2 more)
-    nv = np.bincount(ring_poly, weights=lens, minlength=len(items)) + 2 * (np.bincount(ring_poly, minlength=len(items)) - 1)
+    nv = np.bincount(ring_poly, weights=lens, minlength=len(items)) + 2 * nh
     for k in np.nonzero(nv > rules.max_vertices)[0]:
         n_written = _written_vertices(items[k])
         if n_written > rules.max_vertices:
-            x, y = items[k][0][0]
+            x, y = coords[first[ext_idx[k]]]
             out.append(Violation("vertices", n_written, rules.max_vertices, float(x), float(y), f"{where(k)}: split it"))
     q = coords / rules.grid_um
-    dev = np.abs(q - np.round(q)).max(axis=1)
+    dev = np.abs(q - np.round(q)).max(axis=1) if len(q) else np.zeros(0)
     vpoly = np.repeat(ring_poly, lens)
     off = np.nonzero(dev > 1e-6)[0]
     for k, i in zip(*np.unique(vpoly[off], return_index=True)):
         j = off[i]
         out.append(Violation("grid", float(dev[j] * rules.grid_um), 0.0, float(coords[j, 0]), float(coords[j, 1]),
                              f"{where(k)}: vertex off the {rules.grid_um * 1e3:g} nm grid"))
-    bad = set()
+    bad = np.zeros(len(items), bool)
     for k in np.unique(ring_poly[lens < 3]):
         x, y = items[k][0][0] if len(items[k][0]) else (0.0, 0.0)
         out.append(Violation("validity", 0, 0, float(x), float(y), f"{where(k)}: a ring of fewer than 3 vertices is not closed"))
-        bad.add(int(k))
+        bad[k] = True
     nxt = np.arange(len(coords)) + 1
     nxt[first + lens - 1] = first
     rep = np.nonzero(np.all(coords == coords[nxt], axis=1))[0]
+    repeated = np.zeros(len(items), bool)
     for k, i in zip(*np.unique(vpoly[rep], return_index=True)):
-        if int(k) not in bad:
+        if not bad[k]:
             j = rep[i]
             out.append(Violation("validity", 0, 0, float(coords[j, 0]), float(coords[j, 1]), f"{where(k)}: repeated vertex"))
-            bad.add(int(k))
-    ok = np.asarray([k for k in range(len(items)) if k not in bad], int)
+            repeated[k] = True
+    bad |= repeated
+    ok = np.nonzero(~bad)[0]
     polys = np.empty(len(ok), dtype=object)
     if len(ok):
-        plain = np.asarray([not items[k][1] for k in ok], bool)
+        plain = nh[ok] == 0
         if plain.any():  # hole-free polygons in one vectorised call: rings closed by shapely
-            sel = ok[plain]
-            ring_of = np.repeat(np.arange(len(sel)), [len(items[k][0]) for k in sel])
-            pts = np.concatenate([np.asarray(items[k][0], float).reshape(-1, 2) for k in sel])
-            polys[plain] = shapely.polygons(shapely.linearrings(pts, indices=ring_of))
+            sel = np.zeros(len(items), bool)
+            sel[ok[plain]] = True
+            vsel = np.repeat(sel[ring_poly], lens)  # a hole-free polygon has one ring
+            ring_of = np.repeat(np.arange(plain.sum()), lens[ext_idx[ok[plain]]])
+            polys[plain] = shapely.polygons(shapely.linearrings(coords[vsel], indices=ring_of))
         for m in np.nonzero(~plain)[0]:
             polys[m] = Polygon(items[ok[m]][0], items[ok[m]][1])
     valid = shapely.is_valid(polys) if len(polys) else np.zeros(0, bool)
-    for k, p in zip(np.asarray(ok)[~valid], polys[~valid]):
+    for k, p in zip(ok[~valid], polys[~valid]):
         reason = shapely.is_valid_reason(p)
         xy = [float(v) for v in reason[reason.find("[") + 1:reason.find("]")].split()] if "[" in reason else [0.0, 0.0]
         out.append(Violation("validity", 0, 0, xy[0], xy[-1], f"{where(k)}: {reason.split('[')[0].strip().lower()}"))
-    fixed = [p if v else shapely.make_valid(p) for p, v in zip(polys, valid)]
+    if not valid.all():
+        polys[~valid] = shapely.make_valid(polys[~valid])
     # a polygon with a repeated vertex is still silicon: judged with the others
-    fixed += [shapely.make_valid(Polygon(items[k][0], items[k][1])) for k in sorted(bad) if len(items[k][0]) >= 3]
-    return out, fixed
+    extra = [shapely.make_valid(Polygon(items[k][0], items[k][1])) for k in np.nonzero(repeated)[0]]
+    if extra:
+        polys = np.concatenate([polys, np.asarray(extra, dtype=object)])
+    return out, polys, int(lens.sum())
 
 
 def check(layers: dict[str, list[tuple[np.ndarray, list[np.ndarray], str]]], rules: Rules,
@@ -399,12 +487,12 @@ def check(layers: dict[str, list[tuple[np.ndarray, list[np.ndarray], str]]], rul
     polys, nverts, count = [], 0, 0
     for name, items in layers.items():
         count += len(items)
-        nverts += sum(len(ext) + sum(len(h) for h in holes) for ext, holes, _ in items)
-        v, ps = _layer_rules(items, rules, name)
+        v, ps, nv = _layer_rules(items, rules, name)
+        nverts += nv
         out += v
         if name in SILICON:
-            polys += ps
-    bodies = merge(polys)
+            polys.append(ps)
+    bodies = merge(np.concatenate(polys) if polys else np.empty(0, dtype=object))
     out += silicon_rules(bodies, rules)
     if bodies_expected is not None and len(bodies) != bodies_expected:
         for p in bodies[1:] if bodies_expected == 1 else bodies:
