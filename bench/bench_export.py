@@ -55,35 +55,41 @@ def model(n: int):
     return Layout(layers={"device": LayerData(layer=1, polygons=[PolygonData(a) for a in arrays(n)])})
 
 
-def memsyn_gds(n: int):
+def memsyn_file(n: int, fmt: str):
+    """memsyn's writer (export.gds) for fmt "gds" or "oas"."""
     from memsyn_cli.export import gds
 
-    gds.write(model(n), "bench", TMP / f"m{n}.gds")
+    (gds.write if fmt == "gds" else gds.write_oas)(model(n), "bench", TMP / f"m{n}.{fmt}")
+
+
+def raw_file(n: int, fmt: str):
+    """The same polygons written by gdstk directly, with the options memsyn uses (export.gds)."""
+    import gdstk
+
+    lib = gdstk.Library(unit=1e-6, precision=1e-9)
+    cell = lib.new_cell("bench")
+    cell.add(*[gdstk.Polygon(a, layer=1) for a in arrays(n)])
+    if fmt == "gds":
+        lib.write_gds(str(TMP / f"r{n}.gds"), max_points=4000)
+    else:
+        lib.write_oas(str(TMP / f"r{n}.oas"), compression_level=6, detect_rectangles=True, detect_trapezoids=True,
+                      validation="crc32")
+
+
+def memsyn_gds(n: int):
+    memsyn_file(n, "gds")
 
 
 def raw_gds(n: int):
-    import gdstk
-
-    lib = gdstk.Library(unit=1e-6, precision=1e-9)
-    cell = lib.new_cell("bench")
-    cell.add(*[gdstk.Polygon(a, layer=1) for a in arrays(n)])
-    lib.write_gds(str(TMP / f"r{n}.gds"), max_points=4000)
+    raw_file(n, "gds")
 
 
 def memsyn_oas(n: int):
-    from memsyn_cli.export import gds
-
-    gds.write_oas(model(n), "bench", TMP / f"m{n}.oas")
+    memsyn_file(n, "oas")
 
 
 def raw_oas(n: int):
-    import gdstk
-
-    lib = gdstk.Library(unit=1e-6, precision=1e-9)
-    cell = lib.new_cell("bench")
-    cell.add(*[gdstk.Polygon(a, layer=1) for a in arrays(n)])
-    lib.write_oas(str(TMP / f"r{n}.oas"), compression_level=6, detect_rectangles=True, detect_trapezoids=True,
-                  validation="crc32")
+    raw_file(n, "oas")
 
 
 def memsyn_dxf(n: int):
@@ -130,6 +136,10 @@ def export_design(n: int):
     big = d.model_copy(update={"layout": Layout(layers=layers, bbox_um=d.layout.bbox_um)})
     gds.write(big.layout, big.name, TMP / f"export{n}.gds")
     preview.draw(big, TMP / f"export{n}.png")
+    if os.environ.get("MEMSYN_BENCH_KEEP"):
+        import shutil
+
+        shutil.copy(TMP / f"export{n}.png", os.environ["MEMSYN_BENCH_KEEP"])
 
 
 def array_10x10():

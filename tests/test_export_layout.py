@@ -200,3 +200,23 @@ def test_alignment_marks_when_asked():
         g = Polygon(m.exterior)
         assert die.contains(g) and g.difference(etch).area < 1e-6
         assert math.isclose(g.area, 2 * 100 * 20 - 20 * 20, rel_tol=1e-9)  # arm 100 µm, width 2 x the 10 µm trench
+
+
+def test_preview_closeup_keeps_what_clipping_every_polygon_keeps():
+    """The close-up's cut (bounding boxes first, shapely only across the box's edge) holds the same
+    silicon as clipping every polygon with shapely; and the ring boxes are the rings' extents."""
+    from memsyn_cli.export import preview
+
+    rng = np.random.default_rng(3)
+    polys = []
+    for _ in range(300):
+        c, r = rng.uniform(0, 1000, 2), rng.uniform(5, 60)
+        t = np.sort(rng.uniform(0, 2 * math.pi, 12))
+        polys.append([np.c_[c[0] + r * np.cos(t), c[1] + r * np.sin(t)]])
+    box = (200.0, 600.0, 300.0, 700.0)
+    got = preview._clip_rings({"link": polys}, box)["link"]
+    area = sum(Polygon(p[0], p[1:]).area for p in got)
+    want = sum(shapely.clip_by_rect(Polygon(p[0]), box[0], box[2], box[1], box[3]).area for p in polys)
+    assert area == pytest.approx(want, rel=1e-12) and 0 < len(got) < len(polys)
+    bb = preview.ring_boxes([p[0] for p in polys], chunk=7)
+    assert np.array_equal(bb, np.array([np.r_[p[0].min(0), p[0].max(0)] for p in polys]))

@@ -45,9 +45,9 @@ def _compound(polys):
     from matplotlib.path import Path as MPath
 
     rings = [np.asarray(r, float) for rings in polys for r in rings]
-    step = -(-sum(len(r) for r in rings) // PREVIEW_VERTICES)
-    if step > 1:
-        rings = [r[::step] if len(r) >= 3 * step else r for r in rings]
+    step = -(-sum(map(len, rings)) // PREVIEW_VERTICES)
+    if step > 1:  # every k-th vertex, k at most step, keeping at least 8 a ring (small shapes are a pixel)
+        rings = [r[::min(step, len(r) // 8)] if len(r) >= 16 else r for r in rings]
     verts = np.concatenate([np.vstack([r, r[:1]]) for r in rings])
     codes = np.full(len(verts), MPath.LINETO, dtype=MPath.code_type)
     ends = np.cumsum([len(r) + 1 for r in rings])
@@ -65,20 +65,41 @@ def _device_groups(design, prb) -> dict[str, list]:
     for lname in ("device", "marker"):
         layer = design.layout.layers.get(lname)
         for p in (layer.polygons if layer else []):
-            kind = "ground" if p.tag in ground else p.tag.split(":")[0]
+            kind = "ground" if p.tag in ground else p.tag.split(":")[0] or "link"  # untagged: drawn as links
             groups.setdefault(kind, []).append([p.exterior] + list(p.holes))
     return groups
 
 
+def ring_boxes(rings, chunk: int = 4096) -> np.ndarray:
+    """(x0, y0, x1, y1) of each ring, in chunks of rings (no copy of all the vertices at once)."""
+    out = np.empty((len(rings), 4))
+    for s in range(0, len(rings), chunk):
+        part = [np.asarray(r, float).reshape(-1, 2) for r in rings[s:s + chunk]]
+        off = np.r_[0, np.cumsum([len(r) for r in part])[:-1]]
+        xy = np.concatenate(part)
+        out[s:s + len(part), :2] = np.minimum.reduceat(xy, off)
+        out[s:s + len(part), 2:] = np.maximum.reduceat(xy, off)
+    return out
+
+
 def _clip_rings(groups, box) -> dict[str, list]:
-    """The polygons cut to a box (the close-up holds only what is inside it)."""
+    """The polygons cut to a box (the close-up holds only what is inside it): those wholly inside
+    kept as they are, those wholly outside left out (from their bounding boxes, in numpy), only
+    those across the box's edge clipped (shapely)."""
     import shapely
     from shapely.geometry import Polygon
 
     out = {}
     for kind, polys in groups.items():
         keep = []
-        for rings in polys:
+        bb = ring_boxes([rings[0] for rings in polys]) if polys else np.zeros((0, 4))
+        inside = (bb[:, 0] >= box[0]) & (bb[:, 2] <= box[1]) & (bb[:, 1] >= box[2]) & (bb[:, 3] <= box[3])
+        touch = (bb[:, 2] >= box[0]) & (bb[:, 0] <= box[1]) & (bb[:, 3] >= box[2]) & (bb[:, 1] <= box[3])
+        for k in np.nonzero(touch)[0]:
+            rings = polys[k]
+            if inside[k]:
+                keep.append(rings)
+                continue
             g = shapely.clip_by_rect(Polygon(rings[0], rings[1:]), box[0], box[2], box[1], box[3])
             for part in getattr(g, "geoms", [g]):
                 if part.geom_type == "Polygon" and not part.is_empty:
@@ -256,7 +277,8 @@ def draw(design, path: Path | None = None):
     outlines = _moved_outlines(design, prb) if (design.layout is not None and prb and prb.configurations) else []
     arcs = _hinge_arcs(design)
     marks = failure_marks(design, prb)
-    pts = [np.asarray(rings[0], float) for g in groups.values() for rings in g]
+    bb = ring_boxes([rings[0] for g in groups.values() for rings in g])
+    pts = [bb[:, :2], bb[:, 2:]]  # the corners of every polygon's box: its extent, without copying its vertices
     if prb is not None:
         pts += [np.array(list(c.values()), float) for c in prb.configurations] or \
             [np.array([v.xy_um for v in prb.joints.values()], float)]
