@@ -45,8 +45,8 @@ def run(spec: DesignSpec) -> Design:
             from memsyn_cli.layout import drc  # the mask as a fab's DRC sees it: merged per layer
 
             checks += drc.checks(drc.check_layout(design["layout"], spec.process, spec.layout.arc_tolerance_um))
-            if spec.process.etch == "soi":  # the HF release: released parts free, anchors kept
+            if spec.process.etch == "soi":  # the HF release on the written polygons: released parts free, anchors kept
                 from memsyn_cli.layout import release
 
-                checks += release.design_checks(kin.prb.scaled(out.scale), out.drawn, spec.process)
+                checks += release.written_checks(drc.layers_of_layout(design["layout"]), spec.process)
     return Design(**design, checks=checks)

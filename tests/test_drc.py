@@ -206,3 +206,58 @@ def test_clockwise_input_is_judged_like_counter_clockwise():
     cw = np.array([(0, 0), (0, 2.5), (100, 2.5), (100, 0)], float)
     lay = {"device": [(cw, [], "")]}
     assert {v.rule for v in drc.check(lay, RULES).violations} == {"width"}
+
+
+def test_keyhole_outlines_read_back_as_polygons_with_holes():
+    """A GDS boundary with holes bridged in (export.rings.keyhole) is the polygon it came from; a
+    bow-tie, and a ring that runs back over itself around no hole, stay as read (invalid)."""
+    from memsyn_cli.export.rings import keyhole
+
+    ext = np.array([(0, 0), (100, 0), (100, 100), (0, 100)], float)
+    holes = [np.array([(20, 20), (20, 40), (40, 40), (40, 20)], float), np.array([(60, 60), (60, 70), (70, 70), (70, 60)], float)]
+    e, hs = drc.unkeyhole(keyhole(ext, holes))
+    back = Polygon(e, hs)
+    assert back.is_valid and len(hs) == 2 and back.symmetric_difference(Polygon(ext, holes)).area == 0
+    bow = np.array([(0, 0), (100, 100), (100, 0), (0, 100)], float)
+    assert drc.unkeyhole(bow)[1] == []
+    spur = np.array([(0, 0), (100, 0), (100, 50), (150, 50), (100, 50), (100, 100), (0, 100)], float)  # a zero-width spike
+    assert drc.unkeyhole(spur)[1] == []
+
+
+def _plate_gds(tmp_path, hole: float):
+    """A 192 µm plate with square holes `hole` wide on a 12 µm pitch (a border of 6 - hole/2), on
+    an anchor, as mask.gds (the holes written as keyholes)."""
+    from memsyn_cli.export import gds
+    from memsyn_cli.layout.model import LayerData, Layout, PolygonData
+
+    c = np.arange(6, 187, 12.0)
+    hs = [np.array([(x, y), (x, y + hole), (x + hole, y + hole), (x + hole, y)]) - hole / 2 for x in c for y in c]
+    lay = Layout(layers={"device": LayerData(layer=1, polygons=[PolygonData(np.array([(0, 0), (192, 0), (192, 192), (0, 192)], float), hs)]),
+                         "anchor": LayerData(layer=2, polygons=[PolygonData(np.array([(0, -60), (192, -60), (192, 1), (0, 1)], float))])})
+    gds.write(lay, "plate", tmp_path / "mask.gds")
+    return tmp_path / "mask.gds"
+
+
+def test_drc_of_a_gds_takes_the_process_from_the_manifest_or_the_options(tmp_path, cli):
+    """`memsyn drc MASK.gds` without a design.json: the default process (RIE 50 µm: 10 µm trench)
+    fails 4 µm holes; the manifest beside the mask (SOI 20 µm: 2 µm trench) or --spec or the
+    process options make them pass; and on SOI the release checks run on the written polygons."""
+    import json
+
+    gds = _plate_gds(tmp_path, 4.0)
+    code, out, _ = cli("drc", str(gds))
+    assert code == 1 and "min trench 10 µm" in out and "from the default process" in out
+    code, out, _ = cli("drc", str(gds), "--etch", "soi", "--depth", "20", "--undercut", "8")
+    assert code == 0 and "min trench 2 µm" in out and "release-free ok" in out, out
+    code, out, _ = cli("drc", str(gds), "--etch", "soi", "--depth", "20", "--undercut", "4")
+    assert code == 1 and "release-free" in out and "not free" in out  # an 8 µm web does not release in 4 µm
+    (tmp_path / "manifest.json").write_text(json.dumps({
+        "process": {"etch": "soi", "depth_um": 20.0, "undercut_um": 8.0, "trench_um": 2.0},
+        "layers": {"device": {"layer": 1, "datatype": 0}, "anchor": {"layer": 2, "datatype": 0}},
+        "arc_tolerance_um": 0.01}))
+    code, out, _ = cli("drc", str(gds))
+    assert code == 0 and "manifest.json" in out and "anchor-survives ok" in out, out
+    code, out, _ = cli("drc", str(gds), "--spec", "specs/fourbar_function.yaml")  # DRIE 50 µm: a 5 µm trench
+    assert code == 1 and "min trench 5 µm" in out and "from specs/fourbar_function.yaml" in out and "notch" in out
+    code, _, err = cli("drc", str(gds), "--depth", "-3")
+    assert code == 2 and err.startswith("error:") and "process.depth_um" in err

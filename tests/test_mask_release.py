@@ -44,7 +44,30 @@ def test_anchor_survives_only_when_wide_enough():
     assert not c.passed
 
 
-def test_soi_variant_of_an_example_releases_and_passes_the_drc():
+def _layers(plate, anchor):
+    import numpy as np
+
+    ring = lambda r: np.asarray(r.coords)[:-1]  # noqa: E731
+    return {"device": [(ring(plate.exterior), [ring(h) for h in plate.interiors], "link:plate")],
+            "anchor": [(ring(anchor.exterior), [], "link:frame")]}
+
+
+def test_release_judged_on_the_written_polygons():
+    """The perforated plate on its anchor comes free; the same plate without holes does not, even
+    though its oxide runs on from the anchor's; an anchor narrower than 2u + margin is lost."""
+    p, hs = release.plate(200.0, SOI, SOI.min_line_um)
+    perforated = p.difference(shapely.union_all(hs))
+    anchor = box(0, -80, 200, 1)
+    ok = {c.name: c for c in release.written_checks(_layers(perforated, anchor), SOI)}
+    assert ok["release-free"].passed and ok["anchor-survives"].passed
+    stuck = {c.name: c for c in release.written_checks(_layers(p, anchor), SOI)}
+    assert not stuck["release-free"].passed and "plate" in stuck["release-free"].detail
+    thin = box(0, -300, 200, -300 + 2 * SOI.undercut_um + SOI.anchor_margin_um - 0.5)  # on its own
+    weak = {c.name: c for c in release.written_checks(_layers(perforated, thin), SOI)}
+    assert not weak["anchor-survives"].passed
+
+
+def test_soi_variant_of_an_example_releases_and_passes_the_drc(tmp_path):
     """The four-bar function generator on SOI (25 µm device layer) with 30 µm links: the links get
     release holes, the ground link an anchor that survives the undercut, and the mask passes the DRC."""
     import yaml
@@ -61,3 +84,23 @@ def test_soi_variant_of_an_example_releases_and_passes_the_drc():
     assert {"release-free", "anchor-survives", "drc-width", "drc-connectivity"} <= names
     holes = sum(len(p.holes) for p in d.layout.layers["device"].polygons if p.tag.startswith("link:"))
     assert holes > 20
+    # end to end: every release hole is a hole of the written device and is etched (on the printing
+    # layer); the GDS read back (keyholes) passes the DRC and the release checks
+    from shapely.geometry import Polygon
+
+    from memsyn_cli.export.files import write_design_folder
+    from memsyn_cli.layout import drc
+
+    rel = shapely.union_all([Polygon(p.exterior, p.holes) for p in d.layout.layers["release"].polygons])
+    dev_holes = shapely.union_all([Polygon(h) for p in d.layout.layers["device"].polygons for h in p.holes])
+    etched = shapely.union_all([Polygon(p.exterior, p.holes) for p in d.layout.layers["etch"].polygons])
+    assert len(d.layout.layers["release"].polygons) == holes
+    assert rel.symmetric_difference(dev_holes).area < 1e-6 and rel.difference(etched).area < 1e-6
+    spec = DesignSpec.model_validate(raw)
+    folder = write_design_folder(d, tmp_path, ["json", "gds"])
+    lmap = {k: (v.layer, v.datatype) for k, v in spec.layout.layers.items()}
+    back = drc.layers_of_gds(folder / "mask.gds", lmap)
+    assert sum(len(h) for _, h, _ in back["device"]) == holes  # the keyholes are holes again
+    report = drc.check(back, drc.rules_for(spec.process, spec.layout.arc_tolerance_um))
+    assert report.passed, report.violations[:5]
+    assert all(c.passed for c in release.written_checks(back, spec.process))

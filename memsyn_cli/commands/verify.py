@@ -53,7 +53,7 @@ def run(folder: Path) -> int:
     if not gds.is_file() or not (folder / "design.json").is_file():
         return error(f"{folder}: needs mask.gds and design.json (a folder written by `memsyn synth`)")
     try:
-        layers, rules, tagged, lmap, _ = inputs(folder / "design.json")
+        layers, rules, tagged, lmap, *_ = inputs(folder / "design.json")
     except InputError as err:
         return error(err)
     ours = drc.check(layers, rules, 1, tagged or None)

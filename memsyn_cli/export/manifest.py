@@ -48,6 +48,7 @@ def content(design, files: dict[str, Path], dxf_version: str) -> dict:
                           "purpose": style(name, k).purpose, "polygons": len(l.polygons)}
                    for k, (name, l) in enumerate(layout.layers.items())},
         "process": process,
+        "arc_tolerance_um": design.spec.get("layout", {}).get("arc_tolerance_um"),  # the DRC's grace (memsyn drc MASK.gds)
         "die_um": list(die.bounds()) if die is not None and die.polygons else None,
         "extent_um": list(layout.extent() or ()),
         "files": {name: {"bytes": p.stat().st_size, "sha256": sha256(p)} for name, p in sorted(files.items())},

@@ -559,8 +559,34 @@ def tagged_of_layout(layout) -> dict[str, Polygon]:
         if "device" in layout.layers else {}
 
 
+def unkeyhole(points: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
+    """A GDS boundary back as the polygon it was written from: a keyhole outline (holes joined to
+    the outline by zero-width bridges, memsyn_cli.export.rings) becomes its exterior and holes.
+    Taken as a keyhole only when it is one: the ring has edges that run back over themselves (the
+    bridges), and the polygon they bound is one valid polygon with holes, of the ring's own area,
+    with no vertex that the ring does not have. Anything else stays as read (the validity rule then
+    judges it)."""
+    pts = np.asarray(points, float)
+    q = np.round(pts / GRID_UM).astype(np.int64)
+    nxt = np.roll(q, -1, axis=0)
+    fwd = {(*a, *b) for a, b in zip(map(tuple, q), map(tuple, nxt))}
+    if not any((*b, *a) in fwd for a, b in zip(map(tuple, q), map(tuple, nxt))):
+        return pts, []
+    x, y = pts[:, 0], pts[:, 1]
+    area = abs(0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)))
+    g = shapely.make_valid(Polygon(pts), method="structure", keep_collapsed=False)
+    if not isinstance(g, Polygon) or not g.interiors or not g.is_valid or abs(g.area - area) > 1e-9 * max(area, 1.0):
+        return pts, []
+    have = {tuple(v) for v in q}
+    rings = [np.asarray(g.exterior.coords)[:-1]] + [np.asarray(r.coords)[:-1] for r in g.interiors]
+    if any(tuple(v) not in have for r in rings for v in np.round(r / GRID_UM).astype(np.int64)):
+        return pts, []
+    return rings[0], rings[1:]
+
+
 def layers_of_gds(path, layer_map: dict[str, tuple[int, int]]) -> dict:
-    """A GDS file's polygons by layer name (flattened; boundaries only; unnamed layers ignored)."""
+    """A GDS file's polygons by layer name (flattened; boundaries only; unnamed layers ignored);
+    keyhole outlines back as polygons with holes (`unkeyhole`)."""
     import gdstk
 
     lib = gdstk.read_gds(str(path))
@@ -571,7 +597,7 @@ def layers_of_gds(path, layer_map: dict[str, tuple[int, int]]) -> dict:
         for poly in cell.get_polygons(apply_repetitions=True, include_paths=True):
             name = by_num.get((poly.layer, poly.datatype))
             if name is not None:
-                out[name].append((np.asarray(poly.points, float), [], ""))
+                out[name].append((*unkeyhole(poly.points), ""))
     return out
 
 

@@ -68,15 +68,6 @@ def plate(size: float, process, edge: float) -> tuple[Polygon, list[Polygon]]:
     return p, hs
 
 
-def design_checks(prb, drawn, process) -> list[Check]:
-    """The release checks of a drawn device: the ground link is the anchor, every other link and
-    every beam must come free."""
-    ground = {n for n, link in prb.links.items() if link.ground}
-    released = {f"link {n}": b for n, b in drawn.bodies.items() if n not in ground}
-    released.update({f"beam {j}": b for j, b in drawn.beams.items()})
-    return checks(released, {f"link {n}": drawn.bodies[n] for n in ground if n in drawn.bodies}, process)
-
-
 def perforate(body, keep_out, process, edge: float) -> tuple[Polygon, list[Polygon]]:
     """The body with release holes where it would not come free: square holes (side `hole_um`) at
     least `edge` (the minimum line) inside it, out of `keep_out` (hinges, profiles, pad roots), at
@@ -133,3 +124,48 @@ def anchor_block(ground, others, process, trench: float, tol: float):
     if not others.is_empty:
         block = block.difference(geometry.grow(others, 2 * trench, tol))
     return shapely.union_all([ground, block])
+
+
+SLIVER_UM2 = 0.01  # oxide left beyond an anchor smaller than this is numerical (buffer arcs), not a holder
+
+
+def written_checks(layers: dict, process) -> list[Check]:
+    """The release checks on the polygons as written (`layers` as memsyn_cli.layout.drc.check takes
+    them: {name: [(exterior, holes, tag)]}, from the layout or read back from a GDS): the silicon
+    (device ∪ anchor, merged, release holes included) eroded by the undercut u is the oxide left
+    under it. That oxide must lie under the anchors (oxide beyond them holds released silicon to the
+    handle wafer, even where it runs on from an anchor's oxide), and every anchor must keep oxide `anchor_margin_um` across (the
+    silicon eroded by u + margin/2 still reaches into it)."""
+    from memsyn_cli.layout.drc import SILICON, merge
+
+    def polys(names):
+        return [Polygon(e, h) for n in names for e, h, _ in layers.get(n, []) if len(e) >= 3]
+
+    u, m = process.undercut_um, process.anchor_margin_um
+    si = shapely.union_all(merge([shapely.make_valid(p) for p in polys(SILICON)]))
+    anchors = merge([shapely.make_valid(p) for p in polys(["anchor"])])
+    held = shapely.union_all(anchors) if anchors else Polygon()
+    oxide = shapely.buffer(si, -u * (1 - 1e-6), quad_segs=8)
+    tagged = [(t, Polygon(e, h)) for e, h, t in layers.get("device", []) if t and len(e) >= 3]
+    stuck = []
+    for piece in shapely.get_parts(oxide.difference(held)):  # oxide beyond the anchors: it holds released silicon
+        if piece.is_empty or piece.area < SLIVER_UM2:
+            continue
+        names = sorted({t[5:] for t, p in tagged if t.startswith("link:") and p.intersects(piece)})
+        c = piece.representative_point()
+        stuck.append(f"{'/'.join(names) or 'silicon'} at ({c.x:.1f}, {c.y:.1f}) µm, {piece.area:.0f} µm² of oxide")
+    kept = shapely.buffer(si, -(u + m / 2), quad_segs=8)
+    weak = []
+    for a in anchors:
+        if kept.intersection(a).is_empty:
+            c = a.representative_point()
+            weak.append(f"anchor at ({c.x:.1f}, {c.y:.1f}) µm")
+    if not anchors:
+        weak.append("no polygon on the anchor layer")
+    return [check("release-free", not stuck, f"not free after the {u:g} µm HF undercut, judged on the written "
+                  f"polygons: {'; '.join(stuck[:5])}" + (f"; and {len(stuck) - 5} more" if len(stuck) > 5 else "")
+                  if stuck else f"every released part comes free in the {u:g} µm HF undercut (the written polygons: "
+                  f"the oxide left lies under the {len(anchors)} anchor(s) only)"),
+            check("anchor-survives", not weak, f"anchors lost to the {u:g} µm undercut (less than {m:g} µm of oxide "
+                  f"across): {'; '.join(weak)}" if weak else
+                  f"every anchor keeps at least {m:g} µm of oxide after the {u:g} µm undercut (the written polygons)")]
