@@ -38,7 +38,7 @@ def _array():
     # the plate's holes at the platform's own rules (RIE 50 µm: 10 µm trench), released by an 8 µm undercut
     soi = ProcessSpec(etch="soi", depth_um=50, release_hole_um=rules.min_trench_um, undercut_um=8.0)
     plate, holes = release.plate(1000.0, soi, soi.min_line_um)
-    off = (-1500.0, 0.0)
+    off = (round(x0) - 1100.0, round(y0))  # left of the array, clear of it, on the grid
     strips = []  # the perforated plate in 10 strips (each well under 4000 vertices with its holes)
     xs = np.linspace(0, 1000, 11)
     perforated = plate.difference(shapely.union_all(holes))

@@ -245,8 +245,13 @@ def test_drc_of_a_gds_takes_the_process_from_the_manifest_or_the_options(tmp_pat
     import json
 
     gds = _plate_gds(tmp_path, 4.0)
-    code, out, _ = cli("drc", str(gds))
+    code, out, _ = cli("drc", str(gds), "-o", str(tmp_path / "d"))
     assert code == 1 and "min trench 10 µm" in out and "from the default process" in out
+    assert "<category>notch</category>" in (tmp_path / "d" / "drc.lyrdb").read_text()
+    import gdstk
+
+    marks = [p for p in gdstk.read_gds(str(tmp_path / "d" / "drc.gds")).top_level()[0].polygons if p.layer == 11]
+    assert marks and len(marks) == (tmp_path / "d" / "drc.lyrdb").read_text().count("<item>")
     code, out, _ = cli("drc", str(gds), "--etch", "soi", "--depth", "20", "--undercut", "8")
     assert code == 0 and "min trench 2 µm" in out and "release-free ok" in out, out
     code, out, _ = cli("drc", str(gds), "--etch", "soi", "--depth", "20", "--undercut", "4")
