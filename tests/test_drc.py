@@ -266,3 +266,12 @@ def test_drc_of_a_gds_takes_the_process_from_the_manifest_or_the_options(tmp_pat
     assert code == 1 and "min trench 5 µm" in out and "from specs/fourbar_function.yaml" in out and "notch" in out
     code, _, err = cli("drc", str(gds), "--depth", "-3")
     assert code == 2 and err.startswith("error:") and "process.depth_um" in err
+
+
+def test_violations_become_failed_design_checks_with_rule_value_and_place():
+    """In synth the DRC is design checks (a failed one fails the run, exit 1): one per rule, the
+    failed one naming each violation's rule, value, limit and location."""
+    by = {c.name: c for c in drc.checks(drc.check(layers(box(0, 0, 100, 2.5)), RULES))}
+    assert set(by) == {f"drc-{r}" for r in drc.check(layers(box(0, 0, 100, 20)), RULES).checked}
+    assert not by["drc-width"].passed and all(c.passed for n, c in by.items() if n != "drc-width")
+    assert "width at (" in by["drc-width"].detail and "2.5µm (limit 3µm)" in by["drc-width"].detail
