@@ -91,11 +91,15 @@ def test_soi_variant_of_an_example_releases_and_passes_the_drc(tmp_path):
     from memsyn_cli.export.files import write_design_folder
     from memsyn_cli.layout import drc
 
-    rel = shapely.union_all([Polygon(p.exterior, p.holes) for p in d.layout.layers["release"].polygons])
-    dev_holes = shapely.union_all([Polygon(h) for p in d.layout.layers["device"].polygons for h in p.holes])
-    etched = shapely.union_all([Polygon(p.exterior, p.holes) for p in d.layout.layers["etch"].polygons])
-    assert len(d.layout.layers["release"].polygons) == holes
-    assert rel.symmetric_difference(dev_holes).area < 1e-6 and rel.difference(etched).area < 1e-6
+    L = d.layout.layers
+    rel = shapely.union_all([Polygon(p.exterior, p.holes) for p in L["release"].polygons])
+    dev_holes = shapely.union_all([Polygon(h) for p in L["device"].polygons for h in p.holes])
+    si = shapely.union_all([Polygon(p.exterior, p.holes) for n in ("device", "anchor") for p in L[n].polygons])
+    merged_holes = shapely.union_all([Polygon(h) for g in getattr(si, "geoms", [si]) for h in g.interiors])
+    etched = shapely.union_all([Polygon(p.exterior, p.holes) for p in L["etch"].polygons])
+    # (a polygon split at 4000 vertices may cut through a hole: it is a hole of the merged silicon)
+    assert rel.difference(merged_holes).area < 1e-6 and dev_holes.difference(rel).area < 1e-6
+    assert rel.difference(etched).area < 1e-6
     spec = DesignSpec.model_validate(raw)
     folder = write_design_folder(d, tmp_path, ["json", "gds"])
     lmap = {k: (v.layer, v.datatype) for k, v in spec.layout.layers.items()}
