@@ -197,7 +197,16 @@ def test_grid_candidates_hold_every_near_pair():
     apart = np.minimum((sec[i] - sec[j]) % 8, (sec[j] - sec[i]) % 8) >= 2
     want = {(int(x), int(y)) for x, y in zip(i[(dist < d) & apart], j[(dist < d) & apart])}
     assert want and want <= got
-    assert len(pairs) == len(got)  # each pair once
+    e = drc.Edges(a, b, np.zeros(n, int), np.arange(n))  # no two edges adjacent
+    i2, j2, *_ = drc.edge_pairs(e, d)
+    assert len(set(zip(i2.tolist(), j2.tolist()))) == len(i2)  # each pair once, long edges listed piece by piece
+
+
+def test_huge_drawing_with_long_diagonal_edges():
+    """Edges 1.4e6 µm long at 45°: listed piece by piece, not in every cell of their boxes (that was
+    10^11 cells; the GDS range check must get its turn)."""
+    diamond = Polygon([(0, 0), (1e6, 1e6), (0, 2e6), (-1e6, 1e6)])
+    assert drc.check(layers(diamond), RULES).passed
 
 
 def test_clockwise_input_is_judged_like_counter_clockwise():

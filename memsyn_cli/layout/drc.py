@@ -227,29 +227,39 @@ def _near_pairs(a, b, u, distance):
     """Candidate edge pairs (i, j) of direction sectors 90° or more apart (neighbours along one
     smooth outline never are) whose bounding boxes, each grown by `distance` / 2, overlap: a
     superset of the pairs nearer than `distance` that can face each other. From a uniform grid of
-    cells 2 × `distance` wide (numpy only, no geometry per edge): each box is listed in every cell it
-    touches, by cell and sector; a pair is yielded once, from the cell that holds the lower-left
-    corner of the two boxes' overlap (a point of both boxes, so both are listed there; its cell is
-    the larger of the two boxes' lower-left cells, in integers)."""
+    cells 2 × `distance` wide (or the median edge's length, if longer), in numpy, no geometry per
+    edge: each edge's box (piece by piece for an edge longer than a cell) is listed in every cell it
+    touches, by cell and sector; a pair of pieces is yielded once, from the cell that holds the
+    lower-left corner of their boxes' overlap (a point of both boxes, so both are listed there; its
+    cell is the larger of the two boxes' lower-left cells, in integers). Two long edges can pair in
+    several pieces: `edge_pairs` keeps each pair once."""
     sector = (np.floor((np.arctan2(u[:, 1], u[:, 0]) + math.pi) / (2 * math.pi / BUCKETS)).astype(np.int64)) % BUCKETS
+    ln = np.hypot(*(b - a).T)
+    cell = max(CELL * distance, float(np.median(ln)) if len(ln) else 0.0)  # a huge drawing: cells as its edges
+    # an edge longer than a cell is listed piece by piece (each piece's box touches at most 3 x 3
+    # cells), so a long diagonal edge is not listed in every cell of its bounding box
+    n_piece = np.maximum(1, np.ceil(ln / cell)).astype(np.int64)
+    of = np.repeat(np.arange(len(a)), n_piece)
+    k = np.arange(len(of)) - np.repeat(np.cumsum(n_piece) - n_piece, n_piece)
+    t0, t1 = (k / n_piece[of])[:, None], ((k + 1) / n_piece[of])[:, None]
+    pa, pb = a[of] + t0 * (b - a)[of], a[of] + t1 * (b - a)[of]
     h = distance / 2
-    lo, hi = np.minimum(a, b) - h, np.maximum(a, b) + h
-    cell = CELL * distance
+    lo, hi = np.minimum(pa, pb) - h, np.maximum(pa, pb) + h
     origin = lo.min(axis=0)
     c0 = np.floor((lo - origin) / cell).astype(np.int64)
     c1 = np.floor((hi - origin) / cell).astype(np.int64)
     nx, ny = c1[:, 0] - c0[:, 0] + 1, c1[:, 1] - c0[:, 1] + 1
     nc = nx * ny
-    edge = np.repeat(np.arange(len(a)), nc)
+    edge = np.repeat(np.arange(len(of)), nc)  # the piece of each listing (its edge: of[piece])
     m = np.arange(len(edge)) - np.repeat(np.cumsum(nc) - nc, nc)
     width = int(c1[:, 1].max()) + 1
     key = (c0[edge, 0] + m % nx[edge]) * width + c0[edge, 1] + m // nx[edge]
-    skey = key * BUCKETS + sector[edge]
+    skey = key * BUCKETS + sector[of[edge]]
     order = np.argsort(skey, kind="stable")
     key, skey, edge = key[order], skey[order], edge[order]
     box = np.c_[lo, -hi][edge]  # per listing, in (cell, sector) order: overlap is max(lo) <= min(hi)
     corner = c0[edge]
-    s = sector[edge]
+    s = sector[of[edge]]
     for dk in range(2, BUCKETS // 2 + 1):  # each unordered pair of sectors 2..4 apart once
         mine = np.nonzero(s < BUCKETS // 2)[0] if dk == BUCKETS // 2 else np.arange(len(edge))
         want = key[mine] * BUCKETS + (s[mine] + dk) % BUCKETS
@@ -270,7 +280,7 @@ def _near_pairs(a, b, u, distance):
             src, dst = src[keep], dst[keep]
             here = np.maximum(corner[src], corner[dst])
             keep = here[:, 0] * width + here[:, 1] == key[src]
-            yield edge[src[keep]], edge[dst[keep]]
+            yield of[edge[src[keep]]], of[edge[dst[keep]]]
 
 
 def edge_pairs(e: Edges, distance: float):
@@ -290,7 +300,12 @@ def edge_pairs(e: Edges, distance: float):
         _filter(qi, qj, a, b, u, nxt, distance, out)
     if not out[0]:
         return empty
-    return tuple(np.concatenate(x) for x in out)
+    res = tuple(np.concatenate(x) for x in out)
+    if len(res[0]):  # two edges listed piece by piece can meet in several cells: each pair once
+        _, first = np.unique(res[0].astype(np.int64) * len(a) + res[1], return_index=True)
+        if len(first) < len(res[0]):
+            res = tuple(x[np.sort(first)] for x in res)
+    return res
 
 
 def _filter(i, j, a, b, u, nxt, distance, out) -> None:
