@@ -13,27 +13,43 @@ from run import Case
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _loop(name: str, validation: bool):
+def _loop(name: str, validation: bool, **override):
+    """The design loop as the pipeline runs it (compensation included), counting validation runs.
+    `override`: dotted spec keys set on top of the example (e.g. a fixed scale and a tighter budget)."""
     def go():
+        import yaml
+
         from memsyn_cli import design_loop, kinematics, scale
+        from memsyn_cli.kinematics import compensate
         from memsyn_cli.mechanics.materials import resolve
         from memsyn_cli.spec.design import DesignSpec
-        from memsyn_cli.spec.loader import load
         from memsyn_cli.topology import graph
         from memsyn_cli.validation import validate
 
-        spec, _ = load(ROOT / "specs" / f"{name}.yaml", DesignSpec)
+        d = yaml.safe_load((ROOT / "specs" / f"{name}.yaml").read_text())
+        d["validation"] = {**(d.get("validation") or {}), "enabled": validation}
+        for key, value in override.items():
+            *path, last = key.split(".")
+            node = d
+            for k in path:
+                node = node.setdefault(k, {})
+            node[last] = value
+        spec = DesignSpec.model_validate(d)
         kin = kinematics.synthesize(graph.build(spec.mechanism), spec.mechanism, spec.synthesis)
         mat = resolve(spec.material)
-        report = {"method": kin.method, **kin.report}
         runs = []
 
-        def device(s, hinges):
-            runs.append(s)
-            return validate(kin.prb, hinges, mat, spec.process, report, spec, s)
+        def validator(k):
+            report = {"method": k.method, **k.report}
 
+            def device(s, hinges):
+                runs.append(s)
+                return validate(k.prb, hinges, mat, spec.process, report, spec, s)
+            return device
+
+        comp = compensate.compensator(spec, kin, validator) if validation else None
         out = design_loop.design(kin.prb, spec, mat, angles=scale.angles_only(kin.method),
-                                 validate=device if validation else None)
+                                 validate=validator(kin) if validation else None, compensation=comp)
         return out, len(runs)
     return go
 
@@ -43,14 +59,20 @@ def _note(result) -> str:
     drawn = sum(r.reached != "hinges" for r in out.rounds)
     v = out.validation
     err = f", target error {v.target_error_deg_max:.3g}°" if v is not None and v.target_error_deg_max is not None else ""
+    c = out.compensation
+    comp = (f", compensation {c.iterations} it. {c.residual_deg[0]:.3g}° → {min(c.residual_deg):.3g}°"
+            + ("" if c.applied else " (not kept)")) if c is not None else ""
     return (f"{'passes' if out.passed else 'FAILS'} at scale {out.scale:g}; {len(out.rounds)} rounds, {drawn} drawn, "
-            f"{runs} validation runs{err}")
+            f"{runs} validation runs{err}{comp}")
 
 
 CASES = [
     Case("design loop: four-bar function generator (function_log10)", _loop("function_log10", True),
          target_s=5.0, repeat=1, note=_note),
     Case("design loop: four-bar function generator (fourbar_function)", _loop("fourbar_function", True),
+         target_s=5.0, repeat=1, note=_note),
+    Case("design loop: four-bar, compensated (fourbar_function at 1.25x, budget 0.25 deg)",
+         _loop("fourbar_function", True, **{"layout.scale": 1.25, "synthesis.max_structural_error_deg": 0.25}),
          target_s=5.0, repeat=1, note=_note),
     Case("design loop: platform, validation inside", _loop("platform_3dof", True), target_s=10.0, repeat=1,
          note=_note),

@@ -9,6 +9,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from memsyn_cli import __version__
 from memsyn_cli.checks import Check
 from memsyn_cli.design_loop import LoopRound
+from memsyn_cli.kinematics.compensate import Compensation
 from memsyn_cli.hinges.model import Hinge
 from memsyn_cli.layout.model import Layout
 from memsyn_cli.prb import PrbLinkage
@@ -32,6 +33,7 @@ class Design(BaseModel):
     layout: Layout | None = None
     design_loop: list[LoopRound] = Field(default_factory=list)  # every round of the design loop, in order
     validation: Validation | None = None  # kinetostatic validation of the drawn device (issue 9)
+    compensation: Compensation | None = None  # compliance-compensated synthesis (function generators, issue 10)
     checks: list[Check] = Field(default_factory=list)
 
     @model_validator(mode="after")

@@ -15,7 +15,11 @@ What the loop may change:
   same profiles into a smaller radius, and the hinge keeps its centre better under the joint
   forces: its translational stiffness grows against its rotational one (docs/design-loop.md);
 - the hinge sizes, from what the validation measured (`learn`): a beam strained beyond the limit
-  by the joint forces is lengthened, a pin that meets its socket gets a wider clearance.
+  by the joint forces is lengthened, a pin that meets its socket gets a wider clearance;
+- the linkage itself, for a function generator (Freudenstein): compliance-compensated synthesis
+  (`_compensate`, maths in memsyn_cli.kinematics.compensate) shifts the synthesis's output targets by
+  the drawn device's error at the precision points and re-synthesises, re-places, redraws and
+  re-validates, so that the device, not its linkage, passes through the spec's points.
 Every round is recorded (`design_loop[]` in design.json): what changed, its figures, how far it
 got and why it went on or stopped. Where nothing passes at the size asked for, a failed `scale`
 check says what would make it fit (larger poses by a factor, a shallower etch, a thinner beam);
@@ -29,12 +33,15 @@ import math
 from dataclasses import dataclass, field
 from typing import Any, Callable, Literal
 
+import numpy as np
+
 from pydantic import Field
 
 from memsyn_cli import scale as scales
 from memsyn_cli.checks import Check, check
 from memsyn_cli.hinges import substitute
 from memsyn_cli.hinges.model import Hinge
+from memsyn_cli.kinematics import compensate as comp_
 from memsyn_cli.layout import build
 from memsyn_cli.prb import PrbLinkage
 from memsyn_cli.spec.base import Strict
@@ -66,6 +73,13 @@ class Outcome:
     rounds: list[LoopRound]
     motion_note: str | None = None  # set when a position task is drawn at a scale other than 1
     validation: Any = None  # the validation of the drawn device, when there is one
+    linkage: Any = None  # the compensated synthesis (KinematicsResult) the device is drawn from; None: the spec's
+    compensation: comp_.Compensation | None = None  # the last compensation run, when one ran
+
+    @property
+    def prb(self) -> PrbLinkage | None:
+        """The linkage drawn, when compensation changed it (None: the synthesis's own)."""
+        return None if self.linkage is None else self.linkage.prb
 
     @property
     def passed(self) -> bool:
@@ -84,6 +98,7 @@ class _Judged:
     drawn: build.Drawn | None = None
     validation: Any = None
     figures: dict[str, float] = field(default_factory=dict)
+    linkage: Any = None  # the compensated KinematicsResult drawn (None: the synthesis's linkage)
 
     @property
     def passed(self) -> bool:
@@ -124,10 +139,12 @@ class _Learnt:
 class _Candidates:
     """Judging one candidate stage by stage. Hinge sizes are scale-free: kept per (sweep, adjustments)."""
 
-    def __init__(self, prb, spec, material, process=None, hspec=None):
+    def __init__(self, prb, spec, material, process=None, hspec=None, linkage=None, shift=None):
         self.prb, self.spec, self.material = prb, spec, material
         self.process = process or spec.process
         self.hspec = hspec or spec.hinges
+        self.linkage = linkage  # a compensated synthesis (KinematicsResult) whose prb this is, or None
+        self.shift = shift  # its target shifts (rad, the free pairs), or None: the spec's targets
         self._sizes: dict = {}
 
     def sizes(self, sweep: float, learnt: _Learnt | None = None):
@@ -145,13 +162,22 @@ class _Candidates:
         hinges = substitute.place(scaled, self.sizes(sweep, learnt), self.material, self.process)
         hs = self.hspec.model_copy(update={"sweep_deg": sweep})
         return _Judged(s, sweep, hinges, substitute.checks(hinges, self.material, scaled, hs), "hinges",
-                       figures=_hinge_figures(scaled, hinges))
+                       figures=_hinge_figures(scaled, hinges), linkage=self.linkage)
 
     def draw(self, j: _Judged, tol: float) -> _Judged:
         d = build.draw(self.prb.scaled(j.scale), j.hinges, tol, self.process.trench_um, self.process.min_line_um,
                        self.process)
         checks = [c for c in j.checks] + d.checks
-        return _Judged(j.scale, j.sweep, j.hinges, checks, "drawn", d, figures=j.figures)
+        return _Judged(j.scale, j.sweep, j.hinges, checks, "drawn", d, figures=j.figures, linkage=j.linkage)
+
+    def drawn(self, s: float, sweep: float, learnt: _Learnt, tol: float) -> _Judged:
+        """Cheap, then coarse, then at the spec's arc tolerance: as far as the candidate passes."""
+        j = self.cheap(s, sweep, learnt)
+        if j.passed:
+            j = self.draw(j, COARSE_TOL_UM)
+            if j.passed:
+                j = self.draw(j, tol)
+        return j
 
     def fits(self, s: float, sweep: float) -> _Judged:
         """Cheap, then drawn with coarse arcs: whether the candidate fits (no validation)."""
@@ -164,12 +190,15 @@ MAX_RESIZE = 4  # rounds of re-sizing one candidate's hinges from its validation
 MAX_GROWTH = 2.0  # a re-size lengthens a beam by at most this factor per round
 
 
-def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate | None = None) -> Outcome:
+def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate | None = None,
+           compensation: comp_.Compensator | None = None) -> Outcome:
     """Hinges and drawing for a PRB linkage: the first candidate that passes every check, the
     smallest scale first (only the spec's, for a task of positions), each scale's hinge variants
     in turn. `validate(scale, hinges)` returns the drawn device's validation (an object with
-    `.checks`); where it fails on strain or on a closing gap, the same candidate is re-sized from
-    what it measured (learn) before the loop moves on; without it the loop stops at the drawn device."""
+    `.checks`); where it misses its target and a `compensation` is given (function generators),
+    the linkage is re-synthesised through compensated targets (`_compensate`); where it fails on
+    strain or on a closing gap, the same candidate is re-sized from what it measured (learn) before
+    the loop moves on; without `validate` the loop stops at the drawn device."""
     lspec = spec.layout
     cands = _Candidates(prb, spec, material)
     rounds: list[LoopRound] = []
@@ -180,9 +209,11 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
     # device grows, so they err on the safe side); a widened clearance is one candidate's own
     learnt = _Learnt()
     note = ""  # what the last decision changed besides scale and sweep
+    run: comp_.Compensation | None = None  # the last compensation run's record
 
-    def record(j: _Judged, stop: str) -> None:
+    def record(j: _Judged, stop: str, what: str | None = None) -> None:
         nonlocal prev, note
+        note = note if what is None else what
         if prev is None:
             changed = "first candidate"
         else:
@@ -194,6 +225,12 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
         rounds.append(LoopRound(round=len(rounds) + 1, scale=j.scale, sweep_deg=j.sweep, changed=changed,
                                 reached=j.reached, passed=j.passed, failed=j.failed(), figures=j.figures, stop=stop))
 
+    def then(stop: str) -> None:  # the last round was recorded by the compensation: add what the loop did next
+        rounds[-1] = rounds[-1].model_copy(update={"stop": f"{rounds[-1].stop}; then {stop}"})
+
+    def done(j: _Judged) -> Outcome:
+        return _finish(j, rounds, angles, lspec, ok=True, text=_chosen(j, lspec, angles), compensation=run)
+
     floor = 0.0  # the smallest scale the validated error asks for (angles only)
     seen: list[tuple[float, float]] = []  # (scale, the device's target error there), to learn how it falls
     for s in scales.candidates(lspec.scale, angles):
@@ -202,12 +239,9 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
         missed = None  # the smallest target error a candidate at this scale reached
         for sweep in list(sweeps):
             learnt = _Learnt(learnt.strain)
+            cur, val, it = cands, validate, None  # the linkage drawn: the synthesis's until compensation moves it
             for attempt in range(MAX_RESIZE + 1):
-                j = cands.cheap(s, sweep, learnt)
-                if j.passed:
-                    j = cands.draw(j, COARSE_TOL_UM)
-                    if j.passed:
-                        j = cands.draw(j, lspec.arc_tolerance_um)
+                j = cur.drawn(s, sweep, learnt, lspec.arc_tolerance_um)
                 if not j.passed:
                     free = j.scale_free()
                     if free and not learnt:
@@ -219,26 +253,36 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
                     if best is None or best.reached == "hinges" and j.reached != "hinges":
                         best = j
                     break
-                if validate is None:
+                if val is None:
                     record(j, "every check passes: stop")
-                    return _finish(j, rounds, angles, lspec, ok=True, text=_chosen(j, lspec, angles))
-                v = validate(s, j.hinges)
-                j = _Judged(j.scale, j.sweep, j.hinges, j.checks + list(v.checks), "validated", j.drawn, v,
-                            {**j.figures, **validation_figures(v)})
-                if j.passed:
+                    return done(j)
+                j = _validated(j, val(s, j.hinges))
+                compensated = False
+                if compensation is not None and _compensable(j):
+                    # compliance-compensated synthesis: the device, not its linkage, through the spec's points
+                    it = it or comp_.Broyden.start(compensation.problem)
+                    j, cur, val, run = _compensate(j, cur, val, it, compensation, learnt, record, spec, material)
+                    compensated = True
+                    if j.passed:
+                        return done(j)
+                elif j.passed:
                     record(j, "every check passes, the drawn device's validation too: stop")
-                    return _finish(j, rounds, angles, lspec, ok=True, text=_chosen(j, lspec, angles))
+                    return done(j)
                 if best is None or best.validation is None or _worse(best, j):
                     best = j
-                err, budget = _target(v)
+                err, budget = _target(j.validation)
                 if err is not None and budget and err > budget:
                     missed = err if missed is None else min(missed, err)
                 new, what = learn(learnt, j, material)
                 if new != learnt and attempt < MAX_RESIZE:
-                    record(j, f"the drawn device misses its budget; its hinges re-sized from its validation: {what}")
+                    stop = f"the drawn device misses its budget; its hinges re-sized from its validation: {what}"
+                    then(stop) if compensated else record(j, stop)
                     learnt, note = new, what
+                    if it is not None:
+                        it.forget()  # re-sized hinges: another compliance, no secant pair across
                     continue
-                record(j, "the drawn device misses its budget: the loop moves to the next candidate")
+                stop = "the drawn device misses its budget: the loop moves to the next candidate"
+                then(stop) if compensated else record(j, stop)
                 break
         if not sweeps:
             break
@@ -246,7 +290,98 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
             seen.append((s, missed))
             floor = needed_scale(seen, _target(best.validation)[1])
             note = f"scale raised: the validated error {missed:.3g}° asks for ≥ {floor:.3g}"
-    return _failed(prb, spec, material, cands, best, rounds, angles)
+    return _failed(prb, spec, material, cands, best, rounds, angles, run)
+
+
+def _validated(j: _Judged, v) -> _Judged:
+    return _Judged(j.scale, j.sweep, j.hinges, j.checks + list(v.checks), "validated", j.drawn, v,
+                   {**j.figures, **validation_figures(v)}, j.linkage)
+
+
+def _compensable(j: _Judged) -> bool:
+    """A validated device that misses its target while following its linkage through the whole range."""
+    failed = {c.name for c in j.checks if not c.passed}
+    return "validation-target" in failed and "validation-converged" not in failed
+
+
+def _compensate(j: _Judged, cur: _Candidates, val, it: comp_.Broyden, comp: comp_.Compensator, learnt: _Learnt,
+                record, spec, material):
+    """Compliance-compensated synthesis at this candidate's scale and hinge variant: shift the synthesis's
+    output targets by the device's error at the precision points (a secant-Newton step,
+    memsyn_cli.kinematics.compensate), re-synthesise exactly (Freudenstein), re-place the hinges, redraw,
+    re-validate; until the device meets its target, or the residual stops falling. Every validation is
+    one round. Returns the best candidate, the candidates and validation of its linkage, and the record."""
+    p, s, sweep = comp.problem, j.scale, j.sweep
+    x = np.zeros(len(p.free)) if cur.shift is None else cur.shift
+    chosen = (j, cur, val)
+
+    r = _point_errors(p, cur, j)
+    if r is None:
+        record(j, "the device does not reach every precision configuration: nothing to compensate")
+        return j, cur, val, None
+    it.x = x
+    it.observe(x, r, _target(j.validation)[0])
+    err, budget = _target(j.validation)
+    record(j, f"the drawn device misses its target by {err:.3g}° (budget {budget:g}°): compensation shifts the "
+              "synthesis's output targets by its error")
+    stop, n = "", 0
+    while True:
+        if it.stalled >= comp_.STALLS:
+            stop = f"the residual stopped falling (best {it.best:.3g}°)"
+            break
+        if n >= comp_.MAX_ITERATIONS:
+            stop = f"{n} iterations"
+            break
+        n += 1
+        x_new, kin, refused = it.x, None, ""
+        for h in range(comp_.HALVINGS + 1):  # a linkage the synthesis refuses: half the step, up to HALVINGS times
+            x_new = it.x + (it.step() - it.x) * 0.5 ** h
+            kin, refused = comp_.accepted(comp.resynth, x_new)
+            if kin is not None:
+                break
+        if kin is None:
+            stop = f"no acceptable linkage through the shifted targets, the step halved {comp_.HALVINGS} times ({refused})"
+            break
+        shifts = np.degrees(p.shifts(x_new))
+        what = f"compensation {len(it.history)}: output targets shifted by [{', '.join(f'{v:+.3g}' for v in shifts)}]°"
+        nxt = _Candidates(kin.prb, spec, material, linkage=kin, shift=x_new)
+        jj = nxt.drawn(s, sweep, learnt, spec.layout.arc_tolerance_um)
+        if not jj.passed:
+            record(jj, "the compensated linkage's device does not fit: compensation stops", what)
+            stop = "the compensated linkage's device does not fit"
+            break
+        vv = comp.validator(kin)
+        jj = _validated(jj, vv(s, jj.hinges))
+        r = _point_errors(p, nxt, jj)
+        if r is None:
+            record(jj, "the compensated device does not reach every precision configuration: compensation stops",
+                   what)
+            stop = "the compensated device does not reach every precision configuration"
+            break
+        it.x = x_new
+        it.observe(x_new, r, _target(jj.validation)[0])
+        if _worse(chosen[0], jj):
+            chosen = (jj, nxt, vv)
+        e, _ = _target(jj.validation)
+        if jj.passed:
+            record(jj, "every check passes, the drawn device's validation too: stop", what)
+            stop = "the device meets every check"
+            break
+        if e is not None and e <= budget:
+            record(jj, "the device meets its target; other checks fail", what)
+            stop = "the device meets its target"
+            break
+        record(jj, f"the device's residual at the precision points {it.history[-1]:.3g}° (target error {e:.3g}°)",
+               what)
+    jbest, cbest, vbest = chosen
+    it.x = np.zeros(len(p.free)) if cbest.shift is None else cbest.shift
+    return jbest, cbest, vbest, comp_.record(p, it, cbest.linkage, s, sweep, stop)
+
+
+def _point_errors(p, cands: _Candidates, j: _Judged):
+    """The device's error (rad) at the free precision configurations, or None where one is not reached."""
+    r = comp_.point_errors(p, cands.prb, j.validation)[p.free]
+    return None if np.any(~np.isfinite(r)) else r
 
 
 def _target(v) -> tuple[float | None, float | None]:
@@ -330,13 +465,22 @@ def _chosen(j: _Judged, lspec, angles: bool) -> str:
     return f"scale {j.scale:g}, as the spec asks"
 
 
-def _finish(j: _Judged, rounds, angles, lspec, ok: bool, text: str, name: str = "scale") -> Outcome:
+def _finish(j: _Judged, rounds, angles, lspec, ok: bool, text: str, name: str = "scale",
+            compensation: comp_.Compensation | None = None) -> Outcome:
     checks = j.checks + [check(name, ok, text)]
+    if compensation is not None:
+        c = compensation
+        checks.append(check("compensation", True,
+                            (f"compliance-compensated synthesis: {c.iterations} iterations, the device's error at the "
+                             f"precision points {c.residual_deg[0]:.3g}° → {min(c.residual_deg):.3g}°; output targets "
+                             f"corrected by [{', '.join(f'{v:+.3g}' for v in c.correction_deg)}]° ({c.stop})")
+                            if c.applied else f"compliance-compensated synthesis tried ({c.iterations} iterations, "
+                            f"{c.stop}); the device drawn is the synthesis's own linkage"))
     return Outcome(j.scale, j.hinges, j.drawn if j.reached != "hinges" else None, checks, rounds,
-                   scales.motion_note(j.scale, angles), j.validation)
+                   scales.motion_note(j.scale, angles), j.validation, j.linkage, compensation)
 
 
-def _failed(prb, spec, material, cands, best: _Judged | None, rounds, angles) -> Outcome:
+def _failed(prb, spec, material, cands, best: _Judged | None, rounds, angles, run=None) -> Outcome:
     """Nothing passed: the best candidate, and a `scale` check that says what would make it fit."""
     lspec = spec.layout
     if best is None:  # every variant failed a scale-free check before any was judged
@@ -357,7 +501,7 @@ def _failed(prb, spec, material, cands, best: _Judged | None, rounds, angles) ->
     if best.reached == "hinges" or best.drawn is None:
         best = cands.draw(best, lspec.arc_tolerance_um)  # the drawing shows the user what does not fit
     return _finish(best, rounds, angles, lspec, ok=False, text=text,
-                   name="design-loop" if best.validation is not None else "scale")
+                   name="design-loop" if best.validation is not None else "scale", compensation=run)
 
 
 def _remedies(prb, spec, material, cands, s: float, angles: bool, best: _Judged) -> str:

@@ -28,18 +28,26 @@ def run(spec: DesignSpec) -> Design:
                   kinematics={"method": kin.method, **kin.report}, prb=kin.prb)
     if kin.prb is not None:
         material = resolve(spec.material)
-        validate = None
+        validate = comp = None
         if spec.validation.enabled:  # how the drawn device really moves (memsyn_cli.validation), inside the loop
+            from memsyn_cli.kinematics import compensate
             from memsyn_cli.validation import validate as device
 
-            validate = lambda s, hinges: device(kin.prb, hinges, material, spec.process,  # noqa: E731
-                                                 design["kinematics"], spec, s)
-        out = design_loop.design(kin.prb, spec, material, angles=scale.angles_only(kin.method), validate=validate)
+            def validator(k):  # the validation of the device drawn from synthesis k (the spec's, or compensated)
+                report = {"method": k.method, **k.report}
+                return lambda s, hinges: device(k.prb, hinges, material, spec.process, report, spec, s)
+
+            validate = validator(kin)
+            comp = compensate.compensator(spec, kin, validator)  # function generators: None for other methods
+        out = design_loop.design(kin.prb, spec, material, angles=scale.angles_only(kin.method), validate=validate,
+                                 compensation=comp)
         checks += out.checks
+        prb = out.prb or kin.prb  # the linkage drawn: compensated synthesis changes it (design.json `compensation`)
         design.update(scale=out.scale, hinges=out.hinges, design_loop=out.rounds, validation=out.validation,
-                      motion_scaled=out.motion_note is not None, scale_note=out.motion_note)
+                      motion_scaled=out.motion_note is not None, scale_note=out.motion_note, prb=prb,
+                      compensation=out.compensation)
         if out.drawn is not None and out.passed:  # never draw overlapping shapes, nor a device that misses its budget
-            design["layout"] = layout.to_layout(kin.prb.scaled(out.scale), out.drawn, spec.layout)
+            design["layout"] = layout.to_layout(prb.scaled(out.scale), out.drawn, spec.layout)
             design["layout"] = frame.complete(design["layout"], spec, spec.name)  # etch, die, text, marks
             checks.append(layout.validity(design["layout"]))
             from memsyn_cli.layout import drc  # the mask as a fab's DRC sees it: merged per layer

@@ -30,6 +30,9 @@ class ValidationSpec(Strict):
     steps: StrictInt = Field(40, ge=4, le=2000)  # load steps over the whole range
     range_margin: Positive | None = Field(None, ge=1.0, le=10.0)  # × the motion's input range; default hinges.range_margin
     elements_per_beam: StrictInt = Field(16, ge=16, le=512)  # co-rotational elements of each hinge beam
+    # function generators (freudenstein): shift the synthesis's output targets by the drawn device's error and
+    # re-synthesise until the device, not its linkage, meets the targets (memsyn_cli.kinematics.compensate)
+    compensate: StrictBool = True
 
     @model_validator(mode="after")
     def _force(self):
