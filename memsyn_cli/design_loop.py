@@ -240,6 +240,7 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
         for sweep in list(sweeps):
             learnt = _Learnt(learnt.strain)
             cur, val, it = cands, validate, None  # the linkage drawn: the synthesis's until compensation moves it
+            widened_at = None  # the smallest gap (µm) when the loop last widened a clearance
             for attempt in range(MAX_RESIZE + 1):
                 j = cur.drawn(s, sweep, learnt, lspec.arc_tolerance_um)
                 if not j.passed:
@@ -274,6 +275,16 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
                 if err is not None and budget and err > budget:
                     missed = err if missed is None else min(missed, err)
                 new, what = learn(learnt, j, material)
+                gap = j.validation.min_gap_um
+                if new.gap != learnt.gap and widened_at is not None and gap <= widened_at:
+                    # the last widening left the gap no wider: a wider clearance means a larger, softer arc
+                    # whose joint moves more under the same forces; widening again would chase it
+                    stop = (f"widening the clearance did not open the gap ({widened_at:.2f} → {gap:.2f} µm): "
+                            "the loop moves to the next candidate")
+                    then(stop) if compensated else record(j, stop)
+                    break
+                if new.gap != learnt.gap:
+                    widened_at = gap
                 if new != learnt and attempt < MAX_RESIZE:
                     stop = f"the drawn device misses its budget; its hinges re-sized from its validation: {what}"
                     then(stop) if compensated else record(j, stop)
@@ -440,7 +451,7 @@ def validation_figures(v) -> dict[str, float]:
     """The validation's headline numbers, for the loop's record."""
     out = {}
     for key in ("target_error_deg_max", "path_error_um_max", "function_error_deg_max", "peak_strain_max",
-                "input_torque_uNum_max", "input_force_uN_max"):
+                "input_torque_uNum_max", "input_force_uN_max", "min_gap_um"):
         val = getattr(v, key, None)
         if isinstance(val, (int, float)) and math.isfinite(val):
             out[key] = float(val)

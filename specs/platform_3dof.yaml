@@ -10,13 +10,12 @@ synthesis:
   precision_pairs_deg: [[105, 37], [115, 59], [135, 81]]   # (phi_i, psi_i)
 material: silicon                # a named preset, or a mapping (E_GPa, nu, ...)
 process:
-  etch: rie
+  # DRIE, not the seed's RIE (§4.1, Fig. 5): RIE's 10 µm trench asks for 114 µm hinge arcs whose joints
+  # translate under the joint forces until a knee pin meets its socket (the links at P come within 17° of
+  # collinear); DRIE's 5 µm trench lets a 220° hinge fit, and it keeps its centre. README "Design loop".
+  etch: drie
   depth_um: 50
 layout:
-  scale: auto                    # Table 2's 22-36 µm links are too short for RIE hinges: draw at the smallest scale that fits
-# Kinetostatic validation: the design loop (issue 10) cannot make this device meet the 1° budget. Growing it
-# (the error falls from 9.5° at 12x to 1.2° at 100x), re-sizing its beams for the joint forces and trying
-# 220° hinges, RIE or DRIE, it stays above 1° with a knee pin meeting its socket: the links at joint P come
-# within 17° of collinear (a dead point). The seed's Table 2 example is kept for its kinematics; README
-# "Design loop" gives the figures. Off here so that `make test` (every example exits 0) stays meaningful.
-validation: {enabled: false}
+  scale: auto                    # Table 2's 22-36 µm links are too short for hinges: the design loop grows the device
+# validation (on by default): the design loop validates the drawn device and compensates the synthesis
+# (kinematics.compensate) until the device's platform angles meet the 1° budget at the pairs

@@ -11,7 +11,7 @@ from memsyn_cli.spec.design import DesignSpec
 from memsyn_cli.spec.loader import load
 
 
-@pytest.mark.parametrize("spec", ["specs/platform_3dof.yaml", "specs/fourbar_function.yaml"])
+@pytest.mark.parametrize("spec", ["specs/function_log10.yaml", "specs/fourbar_function.yaml"])  # RIE, DRIE
 def test_klayout_finds_the_mask_clean(spec, tmp_path):
     pytest.importorskip("klayout.db")
     from memsyn_cli.commands import verify

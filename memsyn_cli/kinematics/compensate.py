@@ -180,8 +180,9 @@ class Broyden:
         self.best = min(self.best, res)
 
     def forget(self) -> None:
-        """The hinges changed (re-sized): the next observation is of another function, no secant pair across."""
-        self.last = None
+        """The hinges changed (re-sized): the next observation is of another function, no secant pair across,
+        and its residual is judged afresh (the Jacobian is kept: the compliance it learnt is much the same)."""
+        self.last, self.best, self.stalled = None, math.inf, 0
 
     def step(self) -> np.ndarray:
         """The Newton step on the secant model from the last observation, at most MAX_STEP_DEG per target."""
