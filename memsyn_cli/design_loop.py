@@ -46,7 +46,10 @@ from memsyn_cli.layout import build
 from memsyn_cli.prb import PrbLinkage
 from memsyn_cli.spec.base import Strict
 
-SWEEPS_DEG = (180.0, 220.0)  # hinge variants the loop may try when the spec leaves hinges.sweep_deg alone
+# hinge variants the loop may try when the spec leaves hinges.sweep_deg alone, the one that keeps its centre
+# best first (the longer sweep: a smaller arc for the same profiles, stiffer in translation); the semicircle
+# where it does not fit (a variant failing a check no scale mends is dropped for every scale)
+SWEEPS_DEG = (220.0, 180.0)
 COARSE_TOL_UM = 0.05  # judging fit needs no 10 nm arcs; the drawn layout does
 
 
@@ -99,6 +102,7 @@ class _Judged:
     validation: Any = None
     figures: dict[str, float] = field(default_factory=dict)
     linkage: Any = None  # the compensated KinematicsResult drawn (None: the synthesis's linkage)
+    hinge_checks: list[Check] = field(default_factory=list)  # the checks judged without polygons
 
     @property
     def passed(self) -> bool:
@@ -114,7 +118,7 @@ class _Judged:
 def _sweeps(hspec) -> tuple[float, ...]:
     if "sweep_deg" in hspec.model_fields_set:
         return (float(hspec.sweep_deg),)
-    return tuple(dict.fromkeys((float(hspec.sweep_deg), *SWEEPS_DEG)))
+    return tuple(dict.fromkeys((*SWEEPS_DEG, float(hspec.sweep_deg))))
 
 
 def _hinge_figures(prb: PrbLinkage, hinges: list[Hinge]) -> dict[str, float]:
@@ -161,23 +165,27 @@ class _Candidates:
         scaled = self.prb.scaled(s)
         hinges = substitute.place(scaled, self.sizes(sweep, learnt), self.material, self.process)
         hs = self.hspec.model_copy(update={"sweep_deg": sweep})
-        return _Judged(s, sweep, hinges, substitute.checks(hinges, self.material, scaled, hs), "hinges",
-                       figures=_hinge_figures(scaled, hinges), linkage=self.linkage)
+        hc = substitute.checks(hinges, self.material, scaled, hs)
+        return _Judged(s, sweep, hinges, hc, "hinges", figures=_hinge_figures(scaled, hinges), linkage=self.linkage,
+                       hinge_checks=hc)
 
     def draw(self, j: _Judged, tol: float) -> _Judged:
         d = build.draw(self.prb.scaled(j.scale), j.hinges, tol, self.process.trench_um, self.process.min_line_um,
                        self.process)
-        checks = [c for c in j.checks] + d.checks
-        return _Judged(j.scale, j.sweep, j.hinges, checks, "drawn", d, figures=j.figures, linkage=j.linkage)
+        return _Judged(j.scale, j.sweep, j.hinges, j.hinge_checks + d.checks, "drawn", d, figures=j.figures,
+                       linkage=j.linkage, hinge_checks=j.hinge_checks)
 
-    def drawn(self, s: float, sweep: float, learnt: _Learnt, tol: float) -> _Judged:
-        """Cheap, then coarse, then at the spec's arc tolerance: as far as the candidate passes."""
+    def drawn(self, s: float, sweep: float, learnt: _Learnt) -> _Judged:
+        """Cheap, then drawn with coarse arcs: as far as the candidate passes (what validation needs)."""
         j = self.cheap(s, sweep, learnt)
-        if j.passed:
-            j = self.draw(j, COARSE_TOL_UM)
-            if j.passed:
-                j = self.draw(j, tol)
-        return j
+        return self.draw(j, COARSE_TOL_UM) if j.passed else j
+
+    def final(self, j: _Judged, tol: float) -> _Judged:
+        """A candidate that passed everything, drawn at the spec's arc tolerance (the layout written) and
+        judged again on those polygons; its validation kept (it depends on the hinges, not the polygons)."""
+        d = self.draw(j, tol)
+        v = list(j.validation.checks) if j.validation is not None else []
+        return dataclasses.replace(d, checks=d.checks + v, reached=j.reached, validation=j.validation)
 
     def fits(self, s: float, sweep: float) -> _Judged:
         """Cheap, then drawn with coarse arcs: whether the candidate fits (no validation)."""
@@ -242,7 +250,7 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
             cur, val, it = cands, validate, None  # the linkage drawn: the synthesis's until compensation moves it
             widened_at = None  # the smallest gap (µm) when the loop last widened a clearance
             for attempt in range(MAX_RESIZE + 1):
-                j = cur.drawn(s, sweep, learnt, lspec.arc_tolerance_um)
+                j = cur.drawn(s, sweep, learnt)
                 if not j.passed:
                     free = j.scale_free()
                     if free and not learnt:
@@ -255,8 +263,11 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
                         best = j
                     break
                 if val is None:
-                    record(j, "every check passes: stop")
-                    return done(j)
+                    j = cur.final(j, lspec.arc_tolerance_um)
+                    record(j, "every check passes: stop" if j.passed else "fails at the spec's arc tolerance")
+                    if j.passed:
+                        return done(j)
+                    break
                 j = _validated(j, val(s, j.hinges))
                 compensated = False
                 if compensation is not None and _compensable(j):
@@ -264,11 +275,15 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
                     it = it or comp_.Broyden.start(compensation.problem)
                     j, cur, val, run = _compensate(j, cur, val, it, compensation, learnt, record, spec, material)
                     compensated = True
+                elif j.passed:
+                    record(j, "every check passes, the drawn device's validation too")
+                if j.passed:  # the layout that would be written: drawn at the spec's arc tolerance
+                    j = cur.final(j, lspec.arc_tolerance_um)
+                    then("drawn at the spec's arc tolerance: stop" if j.passed else
+                         "the drawing at the spec's arc tolerance fails " + ", ".join(j.failed()))
                     if j.passed:
                         return done(j)
-                elif j.passed:
-                    record(j, "every check passes, the drawn device's validation too: stop")
-                    return done(j)
+                    break
                 if best is None or best.validation is None or _worse(best, j):
                     best = j
                 err, budget = _target(j.validation)
@@ -306,7 +321,7 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
 
 def _validated(j: _Judged, v) -> _Judged:
     return _Judged(j.scale, j.sweep, j.hinges, j.checks + list(v.checks), "validated", j.drawn, v,
-                   {**j.figures, **validation_figures(v)}, j.linkage)
+                   {**j.figures, **validation_figures(v)}, j.linkage, j.hinge_checks)
 
 
 def _compensable(j: _Judged) -> bool:
@@ -356,7 +371,7 @@ def _compensate(j: _Judged, cur: _Candidates, val, it: comp_.Broyden, comp: comp
         shifts = np.degrees(p.shifts(x_new))
         what = f"compensation {len(it.history)}: output targets shifted by [{', '.join(f'{v:+.3g}' for v in shifts)}]°"
         nxt = _Candidates(kin.prb, spec, material, linkage=kin, shift=x_new)
-        jj = nxt.drawn(s, sweep, learnt, spec.layout.arc_tolerance_um)
+        jj = nxt.drawn(s, sweep, learnt)
         if not jj.passed:
             record(jj, "the compensated linkage's device does not fit: compensation stops", what)
             stop = "the compensated linkage's device does not fit"
@@ -375,7 +390,7 @@ def _compensate(j: _Judged, cur: _Candidates, val, it: comp_.Broyden, comp: comp
             chosen = (jj, nxt, vv)
         e, _ = _target(jj.validation)
         if jj.passed:
-            record(jj, "every check passes, the drawn device's validation too: stop", what)
+            record(jj, "every check passes, the drawn device's validation too", what)
             stop = "the device meets every check"
             break
         if e is not None and e <= budget:
@@ -479,6 +494,10 @@ def _chosen(j: _Judged, lspec, angles: bool) -> str:
 def _finish(j: _Judged, rounds, angles, lspec, ok: bool, text: str, name: str = "scale",
             compensation: comp_.Compensation | None = None) -> Outcome:
     checks = j.checks + [check(name, ok, text)]
+    if compensation is not None and compensation.applied and j.linkage is None:  # compensated elsewhere, not here
+        compensation = compensation.model_copy(update={
+            "applied": False, "stop": f"{compensation.stop}; the loop moved on to a candidate drawn from the "
+                                      "synthesis's own linkage"})
     if compensation is not None:
         c = compensation
         checks.append(check("compensation", True,
@@ -510,6 +529,8 @@ def _failed(prb, spec, material, cands, best: _Judged | None, rounds, angles, ru
                  "changes them)" if lspec.scale == "auto" else f"drawn at scale {s:g}, as the spec asks")
                 + "; the hinges do not fit: " + _remedies(prb, spec, material, cands, s, angles, best))
     if best.reached == "hinges" or best.drawn is None:
+        if best.linkage is not None:
+            cands = _Candidates(best.linkage.prb, spec, material, linkage=best.linkage)
         best = cands.draw(best, lspec.arc_tolerance_um)  # the drawing shows the user what does not fit
     return _finish(best, rounds, angles, lspec, ok=False, text=text,
                    name="design-loop" if best.validation is not None else "scale", compensation=run)
