@@ -3,8 +3,9 @@
     for each candidate (drawn scale, hinge variant), cheapest judgement first:
         place the hinges on the scaled linkage   -> hinge checks (strain, range, centre, drift: no polygons)
         draw the device (coarse arcs)            -> fit checks on the polygons (bodies, trenches, collisions)
-        draw it at the spec's arc tolerance      -> the layout that would be written
         validate the drawn device                -> the device's own motion against the spec's budget
+        (function generators: compensate the synthesis for the device's error, and validate again)
+        draw it at the spec's arc tolerance      -> the layout that would be written (only what passed)
         stop at the first candidate that passes; otherwise change what the loop may change and go round
 
 What the loop may change:

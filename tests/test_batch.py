@@ -150,7 +150,7 @@ SWEEP = GOOD.replace("name: t-good", "name: t-sw") + """sweep:
     process.depth_um: [40, 50]
   objective:
     maximize: hinge_radius_um_min
-    constraints: {layout_area_mm2: {max: 0.815}}
+    constraints: {layout_area_mm2: {max: 0.805}}
 """
 
 
@@ -173,7 +173,7 @@ def test_sweep_table_and_best_variant(tmp_path, cli):
         assert d["spec"]["process"]["depth_um"] == float(r["process.depth_um"])
         assert float(r["hinge_radius_um_min"]) == min(h["beam"]["radius_um"] for h in d["hinges"])
     passed = [r for r in rows if r["status"] == "passed"]
-    feasible = [r for r in passed if float(r["layout_area_mm2"]) <= 0.815]
+    feasible = [r for r in passed if float(r["layout_area_mm2"]) <= 0.805]
     assert [r["variant"] for r in rows if r["feasible"] == "yes"] == [r["variant"] for r in feasible]
     best = max(feasible, key=lambda r: float(r["hinge_radius_um_min"]))
     assert best != max(passed, key=lambda r: float(r["hinge_radius_um_min"]))  # the constraint decided it
