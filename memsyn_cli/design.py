@@ -37,6 +37,15 @@ class Design(BaseModel):
     checks: list[Check] = Field(default_factory=list)
 
     @model_validator(mode="after")
+    def _validation_checks(self):
+        """design.json keeps the validation's checks once, in checks[] (Validation.checks is not written):
+        read back, the validation gets them again, so that a design round-trips exactly."""
+        if self.validation is not None and not self.validation.checks:
+            self.validation = self.validation.model_copy(
+                update={"checks": [c for c in self.checks if c.name.startswith("validation-")]})
+        return self
+
+    @model_validator(mode="after")
     def _consistent(self):
         """Cross-references a hand-edited design.json could break: every name a link, joint or
         configuration uses must exist; the kinematics block keeps its method's contract."""

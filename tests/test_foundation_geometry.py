@@ -161,6 +161,10 @@ def test_no_rigid_body_covers_any_beam(which, request):
                 if name not in h.beam_link:
                     assert beam.intersection(body).area < 1e-5 * beam.area, (p.tag, name)
             free = beam.difference(shapely.union_all(list(link.values())))
+            if not isinstance(free, Polygon):  # boolean slivers at a root (the tolerance of the overlap above)
+                parts = sorted(free.geoms, key=lambda g: g.area)
+                assert sum(g.area for g in parts[:-1]) < 1e-5 * beam.area, (p.tag, [g.area for g in parts])
+                free = parts[-1]
             assert isinstance(free, Polygon), p.tag
             O, J = np.asarray(h.beam.center_um), np.asarray(h.joint_xy_um)
             n, v = (J - O) / np.linalg.norm(J - O), np.array([free.centroid.x, free.centroid.y]) - O

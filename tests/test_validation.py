@@ -259,10 +259,21 @@ def test_precision_pair_targets_sit_on_the_prb(fourbar, platform_design):
     spec, design = fourbar
     for s, d in ((spec, design), (DesignSpec.model_validate(platform_design.spec), platform_design)):
         s = s.model_copy(update={"validation": s.validation.model_copy(update={"enabled": True, "steps": 8})})
-        dev, prb, err = _target_on_prb(validate(s, d))
+        v = validate(s, d)
+        dev, prb, err = _target_on_prb(v)
         at = np.isfinite(err)
         assert at.sum() == 3
-        assert np.max(np.abs(dev[at] - err[at] - prb[at])) <= 1e-9 + 1e-9 * np.max(np.abs(prb))
+        # a compensated design's PRB passes the pairs shifted by the recorded correction δ (design.json
+        # `compensation`): target − PRB = −σ δ_k, σ = +1 four-bar, −1 platform (ψ clockwise in the layout)
+        shift = np.zeros(len(dev))
+        if d.compensation is not None and d.compensation.applied:
+            sigma = -1.0 if "platform" in d.prb.links else 1.0
+            t = np.asarray(v.curves["input_deg"])
+            primary = "A0" if "platform" in d.prb.links else "D"
+            for k, rot in enumerate(d.prb.joints[primary].rotation_deg):
+                shift[int(np.argmin(np.abs(t - rot)))] = -sigma * d.compensation.correction_deg[k]
+            assert np.max(np.abs(shift)) > 0.1
+        assert np.max(np.abs(dev[at] - err[at] - prb[at] - shift[at])) <= 1e-9 + 1e-9 * np.max(np.abs(prb))
 
 
 def test_an_actuator_that_cannot_drive_is_bad_input(fourbar):
