@@ -193,11 +193,11 @@ def test_sweep_without_objective_or_feasible_variant_fails(tmp_path, cli):
     """Without an objective every variant is a spec: a failed check fails the run. With one that
     no variant meets, the sweep itself fails (exit 1), though every variant passed its checks."""
     spec = tmp_path / "sw.yaml"
-    spec.write_text(SWEEP.replace("[3, 4]", "[3, 4.5]").replace("    process.depth_um: [40, 50]\n", "")
+    spec.write_text(SWEEP.replace("process.depth_um: [40, 50]", "process.depth_um: [40]")
                     .split("  objective:")[0])
     code, stdout, err = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json", "-j", "1")
     assert code == 1 and "1 passed, 1 failed" in stdout, (stdout, err)
-    spec.write_text(SWEEP.replace("    hinges.width_um: [3, 4]\n", "").replace("max: 0.815", "max: 0.0001"))
+    spec.write_text(SWEEP.replace("    hinges.width_um: [3, 4]\n", "").replace("max: 0.805", "max: 0.0001"))
     jx = tmp_path / "j.xml"
     code, stdout, err = cli("synth", spec, "-o", tmp_path / "out2", "--formats", "json", "-j", "1", "--junit", jx)
     assert code == 1 and "2 passed, 1 failed" in stdout, (stdout, err)
