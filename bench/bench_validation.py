@@ -106,12 +106,7 @@ def continuum_fourbar():
     rows = []
     for across in (1, 2, 3):
         fb = ct.fourbar_from(drawn, d.hinges, mat.E_MPa, mat.nu, spec.process.depth_um, across=across)
-        lines, base = [], 0
-        for bl in m.device.beams:
-            n = len(bl.mesh.X)
-            lines.append((bl.mesh.X, st.nodes[base:base + n]))
-            base += n
-        fb.guess(st.q[:3 * m.bodies.n].reshape(-1, 3), lines)
+        fb.guess_from(m, st)
         bodies, torque = fb.solve(target)
         rows.append((across, fb.n, math.degrees(st.q[3 * out + 2] - bodies[out, 2]), st.lam[0] / torque - 1))
     return rows

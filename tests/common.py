@@ -15,3 +15,14 @@ synthesis:
 process: {{etch: drie, depth_um: 50}}
 validation: {{enabled: false}}  # fails kinetostatic validation today (specs/fourbar_function.yaml): until issue 10
 """
+
+
+def continuum_at(m, drawn, hinges, mat, depth_um: float, state, theta: float):
+    """The nonlinear continuum four-bar of a drawn design (memsyn_cli.validation.continuum) with its
+    input turned to theta: (body dofs, torque). The beam model's state `state` of model `m` at theta
+    is Newton's start only: the continuum finds its own equilibrium."""
+    from memsyn_cli.validation import continuum as ct
+
+    fb = ct.fourbar_from(drawn, hinges, mat.E_MPa, mat.nu, depth_um, across=2)
+    fb.guess_from(m, state)
+    return fb.solve(theta)

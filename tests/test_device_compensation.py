@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 import yaml
 
+from tests.common import continuum_at
 from tests.conftest import ROOT
 
 BUDGET = 0.25  # deg: tighter than the 0.55° the uncompensated device reaches at this scale
@@ -83,7 +84,6 @@ def test_the_continuum_model_agrees_the_device_meets_the_pairs(compensated):
     pytest.importorskip("skfem")
     from memsyn_cli.mechanics.materials import resolve
     from memsyn_cli.validation import analysis as an
-    from memsyn_cli.validation import continuum as ct
 
     spec, design = compensated
     mat = resolve(spec.material)
@@ -101,14 +101,7 @@ def test_the_continuum_model_agrees_the_device_meets_the_pairs(compensated):
         at = min(samples, key=lambda x: abs(x.t - target))
         assert ok and at.t == pytest.approx(target)
         st = at.state
-        fb = ct.fourbar_from(drawn, design.hinges, mat.E_MPa, mat.nu, spec.process.depth_um, across=2)
-        lines, base = [], 0
-        for bl in m.device.beams:
-            n = len(bl.mesh.X)
-            lines.append((bl.mesh.X, st.nodes[base:base + n]))
-            base += n
-        fb.guess(st.q[:3 * m.bodies.n].reshape(-1, 3), lines)  # a start only: Newton finds its own equilibrium
-        bodies, _ = fb.solve(target)
+        bodies, _ = continuum_at(m, drawn, design.hinges, mat, spec.process.depth_um, st, target)
         out = bodies[m.index["output"], 2]
         assert math.degrees(abs(out - (pairs[k, 1] - pairs[ref, 1]))) <= BUDGET
 

@@ -4,7 +4,7 @@ second model — the geometrically nonlinear plane-stress continuum of every hin
 
 The target is computed here from the spec alone (the function map of the seed paper's Freudenstein
 section: x and f(x) mapped linearly onto the input and output spans), with the four-bar's output
-solved in closed form to check that map: the drawn PRB linkage meets it exactly at its precision
+solved in closed form to check that map: the spec's own PRB linkage meets it exactly at its precision
 points. One of the two devices (function_log10) works near a dead point: its transmission angle falls
 to 34° over the motion (coupler and output within 35° of collinear), where a compliant device
 departs most from its linkage (before the design loop this example missed by 6.8°)."""
@@ -14,6 +14,7 @@ import math
 import numpy as np
 import pytest
 
+from tests.common import continuum_at
 from tests.conftest import ROOT
 
 FUNCS = {"log10": np.log10, "log": np.log, "sqrt": np.sqrt, "exp": np.exp, "sin": np.sin, "cos": np.cos}
@@ -96,8 +97,9 @@ def designed(request):
 
 
 def test_loop_designed_function_generators_meet_the_budget_in_the_continuum(designed):
+    from memsyn_cli import kinematics
+    from memsyn_cli.topology import graph
     from memsyn_cli.validation import analysis as an
-    from memsyn_cli.validation import continuum as ct
 
     name, spec, design, mat = designed
     assert design.passed, [c.name for c in design.checks if not c.passed]
@@ -109,11 +111,16 @@ def test_loop_designed_function_generators_meet_the_budget_in_the_continuum(desi
     o_in, o_out = math.radians(off.get("input", 0.0)), math.radians(off.get("output", 0.0))
     phi0, psi0 = _angle(L - D), _angle(E - M)
 
-    # the map is right: the drawn linkage meets the target at its precision points (to 1e-6°)
-    conf = np.radians(drawn.joints["D"].rotation_deg)
-    for t in conf:
-        prb_err = _target_error_deg(spec, design.kinematics, phi0 + t - o_in, _output_closed_form(D, L, E, M, phi0 + t) - o_out)
+    # the map is right: the spec's own linkage (as synthesised, before any compensation of the
+    # design loop) meets the target at its precision points (to 1e-6°)
+    syn = kinematics.synthesize(graph.build(spec.mechanism), spec.mechanism, spec.synthesis).prb
+    sref = syn.configurations[syn.reference]
+    sD, sL, sE, sM = (np.asarray(sref[k], float) for k in "DLEM")
+    for t in np.radians(syn.joints["D"].rotation_deg):
+        prb_err = _target_error_deg(spec, design.kinematics, _angle(sL - sD) + t - o_in,
+                                    _output_closed_form(sD, sL, sE, sM, _angle(sL - sD) + t) - o_out)
         assert prb_err is not None and abs(prb_err) <= 1e-6
+    conf = np.radians(drawn.joints["D"].rotation_deg)
 
     lo, hi = np.radians(drawn.joints["D"].range_deg)
     motion = np.linspace(lo, hi, 9)
@@ -124,20 +131,13 @@ def test_loop_designed_function_generators_meet_the_budget_in_the_continuum(desi
     # precision points (the beam model supplies Newton's start only)
     r = an.roles(drawn, "freudenstein")
     m = an.build(drawn, design.hinges, mat, spec.process.depth_um, spec.validation, r)
-    fb = ct.fourbar_from(drawn, design.hinges, mat.E_MPa, mat.nu, spec.process.depth_um, across=2)
     out, inp = m.index["output"], m.index["input"]
     worst, judged = 0.0, 0
     for t in sorted({*np.round([lo, hi, *conf], 12)} - {0.0}, key=abs):
         samples, ok = an.march(m, np.linspace(0.0, t, 9))
         assert ok and samples[-1 if t > 0 else 0].t == pytest.approx(t)
         st = samples[-1 if t > 0 else 0].state
-        lines, base = [], 0
-        for bl in m.device.beams:
-            n = len(bl.mesh.X)
-            lines.append((bl.mesh.X, st.nodes[base:base + n]))
-            base += n
-        fb.guess(st.q[:3 * m.bodies.n].reshape(-1, 3), lines)
-        bodies, _ = fb.solve(t)
+        bodies, _ = continuum_at(m, drawn, design.hinges, mat, spec.process.depth_um, st, t)
         assert abs(bodies[inp, 2] - t) <= 1e-12
         err = _target_error_deg(spec, design.kinematics, phi0 + t - o_in, psi0 + bodies[out, 2] - o_out)
         if err is not None:

@@ -10,6 +10,7 @@ import pytest
 pytest.importorskip("skfem")
 
 from memsyn_cli.validation import continuum as ct  # noqa: E402
+from tests.common import continuum_at  # noqa: E402
 from tests.conftest import ROOT  # noqa: E402
 
 E, NU, DEPTH = 169e3, 0.22, 50.0
@@ -67,14 +68,7 @@ def test_beam_model_of_a_drawn_fourbar_against_the_continuum(drawn_fourbar):
     samples, ok = an.march(m, np.linspace(0.0, target, 5))
     st = samples[-1].state
     assert ok and samples[-1].t == pytest.approx(target)
-    fb = ct.fourbar_from(drawn, design.hinges, mat.E_MPa, mat.nu, spec.process.depth_um, across=2)
-    lines, base = [], 0
-    for bl in m.device.beams:
-        n = len(bl.mesh.X)
-        lines.append((bl.mesh.X, st.nodes[base:base + n]))
-        base += n
-    fb.guess(st.q[:3 * m.bodies.n].reshape(-1, 3), lines)  # the start only: Newton finds the continuum's own
-    bodies, torque = fb.solve(target)
+    bodies, torque = continuum_at(m, drawn, design.hinges, mat, spec.process.depth_um, st, target)
     out = m.index["output"]
     assert math.degrees(abs(st.q[3 * out + 2] - bodies[out, 2])) <= 0.1
     assert st.lam[0] == pytest.approx(torque, rel=0.03)

@@ -357,6 +357,16 @@ class Fourbar:
             del P, s_nodes
         self.z = z
 
+    def guess_from(self, m, state) -> None:
+        """Start Newton from a state of memsyn's beam model m (memsyn_cli.validation.analysis.Model)
+        of the same drawn device: its bodies and every beam's centreline (a start only)."""
+        lines, base = [], 0
+        for bl in m.device.beams:
+            n = len(bl.mesh.X)
+            lines.append((bl.mesh.X, state.nodes[base:base + n]))
+            base += n
+        self.guess(state.q[:3 * m.bodies.n].reshape(-1, 3), lines)
+
     def solve(self, theta: float, steps: int = 1, tol: float = 1e-10, max_iter: int = 30):
         """Turn the driven body to theta (rad) from the current state in `steps` increments.
         Returns (body dofs (nb, 3), torque µN·µm)."""
