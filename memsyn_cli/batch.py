@@ -374,7 +374,8 @@ def tally(results: list[Result], elapsed: float, what: str = "specs") -> str:
     skipped = sum(r.skipped for r in results)
     parts = [f"{n['passed']} passed", f"{n['failed']} failed", f"{n['invalid']} invalid"]
     parts += [f"{n[s]} {s}" for s in ("infeasible", "crashed") if n[s]]
-    return (f"memsyn: {len(results)} {what}: " + ", ".join(parts)
+    noun = what.removesuffix("s") if len(results) == 1 else what  # "1 spec", "2 specs"
+    return (f"memsyn: {len(results)} {noun}: " + ", ".join(parts)
             + f"; {skipped} skipped (unchanged since their last output) in {elapsed:.1f} s")
 
 
