@@ -7,6 +7,7 @@ from __future__ import annotations
 import json
 import re
 import os
+import signal
 import stat
 import subprocess
 import sys
@@ -167,7 +168,10 @@ def old_design(tmp_path):
 def test_sigterm_leaves_old_outputs_intact(old_design, point, sig):
     """SIGTERM exits 128 + 15 = 143, Ctrl-C (SIGINT) 128 + 2 = 130; both unwind cleanly."""
     spec, out, before = old_design
-    r = memsyn("synth", spec, "-o", out, "--formats", "json", "-j", "1", env={"MEMSYN_TEST_SIGNAL": f"{point}:{sig}"})
+    # a shell without job control starts background jobs with SIGINT ignored, and a child keeps that:
+    # give the run the default disposition a terminal's Ctrl-C meets
+    r = memsyn("synth", spec, "-o", out, "--formats", "json", "-j", "1", env={"MEMSYN_TEST_SIGNAL": f"{point}:{sig}"},
+               preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     assert r.returncode == {"TERM": 143, "INT": 130}[sig], (r.returncode, r.stderr)
     assert "Traceback" not in r.stderr and "interrupted" in r.stderr
     after = tree(out)
