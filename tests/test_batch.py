@@ -207,12 +207,18 @@ def test_sweep_without_objective_or_feasible_variant_fails(tmp_path, cli):
     assert "no feasible variant" in cases["t-sw"].find("failure").get("message")
 
 
-def test_sweep_value_error_names_the_sweep_field(tmp_path, cli):
+def _sweep_with_widths(tmp_path, cli, widths: str):
+    """Synthesise SWEEP with its width list replaced; (exit code, stderr, the error's expected prefix)."""
     spec = tmp_path / "sw.yaml"
-    spec.write_text(SWEEP.replace("hinges.width_um: [3, 4]", "hinges.width_um: [3, 0.5]"))
+    spec.write_text(SWEEP.replace("hinges.width_um: [3, 4]", f"hinges.width_um: {widths}"))
     code, _, err = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json", "-j", "1")
     line = SWEEP.splitlines().index("    hinges.width_um: [3, 4]") + 1
-    assert code == 2 and f"{spec}:{line}: sweep.grid.hinges.width_um:" in err and "t-sw-002" in err, err
+    return code, err, f"{spec}:{line}: sweep.grid.hinges.width_um:"
+
+
+def test_sweep_value_error_names_the_sweep_field(tmp_path, cli):
+    code, err, where = _sweep_with_widths(tmp_path, cli, "[3, 0.5]")
+    assert code == 2 and where in err and "t-sw-002" in err, err
     # the process's minimum line is checked by the pipeline: the other variants still ran
     assert sorted(p.name for p in (tmp_path / "out").iterdir()) == ["t-sw", "t-sw-000", "t-sw-001"]
     rows = list(csv.DictReader((tmp_path / "out" / "t-sw" / "sweep.csv").open()))
@@ -220,11 +226,8 @@ def test_sweep_value_error_names_the_sweep_field(tmp_path, cli):
 
 
 def test_sweep_type_error_is_found_before_anything_runs(tmp_path, cli):
-    spec = tmp_path / "sw.yaml"
-    spec.write_text(SWEEP.replace("hinges.width_um: [3, 4]", "hinges.width_um: [3, wide]"))
-    code, _, err = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json", "-j", "1")
-    line = SWEEP.splitlines().index("    hinges.width_um: [3, 4]") + 1
-    assert code == 2 and f"{spec}:{line}: sweep.grid.hinges.width_um:" in err and "'wide'" in err, err
+    code, err, where = _sweep_with_widths(tmp_path, cli, "[3, wide]")
+    assert code == 2 and where in err and "'wide'" in err, err
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
 
 
