@@ -96,3 +96,26 @@ def test_drawn_hinges_report_their_translational_stiffness(tmp_path):
     for h in d.hinges:
         cxx, cyy, _ = _closed_form(h.beam.radius_um, h.beam.width_um, 50.0, ISO)
         assert h.translational_stiffness_uN_per_um == pytest.approx((1 / cxx, 1 / cyy), rel=1e-9)
+
+
+def test_validated_strain_resizes_a_beam_by_the_rule_and_at_most_twice_a_round():
+    """design_loop.learn: a beam over the strain limit is sized for (device strain / pure-couple strain)
+    × 1.02, or the remaining excess over what was learnt, but never more than 2× the last size in one
+    round (a spurious strain of 22.8 once asked for 4885×)."""
+    from types import SimpleNamespace as NS
+
+    from memsyn_cli.design_loop import _Learnt, learn
+
+    mat = NS(strain_limit=0.005)
+
+    def judged(strain):
+        return NS(checks=[NS(name="validation-strain", passed=False)],
+                  hinges=[NS(joint="D", peak_strain_at_required=0.004, gap_um=5.0)],
+                  validation=NS(hinges=[NS(joint="D", peak_strain=strain, min_gap_um=1.0)]))
+
+    first, _ = learn(_Learnt(), judged(0.006), mat)
+    assert first.strain["D"] == pytest.approx(0.006 / 0.004 * 1.02)
+    again, _ = learn(first, judged(0.0055), mat)
+    assert again.strain["D"] == pytest.approx(max(0.0055 / 0.004, first.strain["D"] * 0.0055 / 0.005) * 1.02)
+    wild, what = learn(_Learnt(), judged(22.8), mat)
+    assert wild.strain["D"] == pytest.approx(2.0) and "2.00×" in what
