@@ -29,6 +29,7 @@ from typing import Any, Callable, Iterable, Iterator
 
 from memsyn_cli import __version__
 from memsyn_cli.errors import INTERNAL, InputError, internal_message
+from memsyn_cli.fingerprint import source_fingerprint
 
 # infeasible: a sweep variant that failed its checks in a sweep whose objective found a best
 # feasible variant; it is a result of the sweep, not a failure of the run (docs/ci.md, Sweeps)
@@ -99,12 +100,6 @@ class Result:
 # --------------------------------------------------------------------------- discovery and hashing
 
 
-def discover(paths: Iterable[Path]) -> list[Path]:
-    """Spec files in a stable order: each argument in turn; a folder gives its *.yaml/*.yml,
-    recursively, sorted by path. The same file named twice runs once."""
-    return [f for f, _ in discover_named(paths)]
-
-
 def discover_named(paths: Iterable[Path]) -> list[tuple[Path, bool]]:
     """`discover`, with whether each file was named on the command line (not found in a folder)."""
     found, seen = [], set()
@@ -135,21 +130,6 @@ def other_kind(f: Path, kind: str) -> str | None:
     if kind == "hinge" and "mechanism" in keys and "beam" not in keys:
         return "a design spec (for `memsyn synth`)"
     return None
-
-
-_SOURCE: list[str] = []
-
-
-def source_fingerprint() -> str:
-    """A hash of memsyn's own code: a skip must not survive a change to memsyn between releases."""
-    if not _SOURCE:
-        h = hashlib.sha256(__version__.encode())
-        root = Path(__file__).resolve().parent
-        for f in sorted(root.rglob("*.py")):
-            h.update(str(f.relative_to(root)).encode())
-            h.update(f.read_bytes())
-        _SOURCE.append(h.hexdigest())
-    return _SOURCE[0]
 
 
 def input_hash(kind: str, spec, options: dict) -> str:
@@ -252,13 +232,7 @@ def _worker(conn) -> None:
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides; it terminates us
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
-    try:
-        from threadpoolctl import threadpool_limits
-
-        threadpool_limits(1)  # one BLAS thread per worker: the workers are the parallelism
-    except ImportError:  # pragma: no cover
-        pass
-    while True:
+    while True:  # (one BLAS thread: execute() holds that limit for every task, wherever it runs)
         try:
             task = conn.recv()
         except EOFError:

@@ -189,9 +189,8 @@ class _Candidates:
         return dataclasses.replace(d, checks=d.checks + v, reached=j.reached, validation=j.validation)
 
     def fits(self, s: float, sweep: float) -> _Judged:
-        """Cheap, then drawn with coarse arcs: whether the candidate fits (no validation)."""
-        j = self.cheap(s, sweep)
-        return self.draw(j, COARSE_TOL_UM) if j.passed else j
+        """Whether the candidate fits as first sized (no validation)."""
+        return self.drawn(s, sweep, _Learnt())
 
 
 Validate = Callable[[float, list[Hinge]], Any]  # (drawn scale, hinges as placed) -> Validation (with .checks)
@@ -578,8 +577,6 @@ DEAD_POINT_DEG = 20.0  # links at a moving joint this close to collinear: the de
 
 def collinearity_deg(prb: PrbLinkage) -> tuple[float, str]:
     """How close the links at a joint come to lying in line over the motion (0: a dead point), and where."""
-    import numpy as np
-
     worst, where = 90.0, ""
     for j, joint in prb.joints.items():
         la, lb = joint.links

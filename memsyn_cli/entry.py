@@ -24,31 +24,21 @@ def _cache_dir() -> Path:
 
 def schema_text(kind: str) -> str:
     """`memsyn schema KIND`'s output, from the cache when memsyn's code is unchanged."""
-    from memsyn_cli.batch import source_fingerprint
 
-    cached = _cache_dir() / f"schema-{kind}-{source_fingerprint()[:20]}.json"
-    try:
-        return cached.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
-        pass
-    import json
+    def make() -> str:
+        import json
 
-    from memsyn_cli.commands.schema import schema_for
+        from memsyn_cli.commands.schema import schema_for
 
-    text = json.dumps(schema_for(kind), indent=2) + "\n"
-    try:
-        from memsyn_cli.export.files import write_file
+        return json.dumps(schema_for(kind), indent=2) + "\n"
 
-        write_file(cached, text)
-    except Exception:  # noqa: BLE001 - a cache that cannot be written is only slower
-        pass
-    return text
+    return _cached(f"schema-{kind}", make, ".json")
 
 
-def _cached(name: str, make) -> str:
-    from memsyn_cli.batch import source_fingerprint
+def _cached(name: str, make, suffix: str = ".txt") -> str:
+    from memsyn_cli.fingerprint import source_fingerprint
 
-    cached = _cache_dir() / f"{name}-{source_fingerprint()[:20]}.txt"
+    cached = _cache_dir() / f"{name}-{source_fingerprint()[:20]}{suffix}"
     try:
         return cached.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError):

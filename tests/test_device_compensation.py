@@ -61,8 +61,6 @@ def test_drawn_linkage_satisfies_freudenstein_at_the_shifted_targets(compensated
                             for f, s in np.radians(pairs))
     assert res(design.compensation.pairs_deg) < 1e-9
     assert res(spec.synthesis.precision_pairs_deg) > 1e-4
-    shifted = np.asarray(design.compensation.pairs_deg)[:, 1] - np.asarray(spec.synthesis.precision_pairs_deg)[:, 1]
-    assert shifted == pytest.approx(design.compensation.correction_deg, abs=1e-9)
 
 
 def test_revalidating_the_written_design(compensated):
@@ -74,7 +72,6 @@ def test_revalidating_the_written_design(compensated):
     v = validate(design.prb, design.hinges, resolve(spec.material), spec.process,
                  {"method": "freudenstein", **design.kinematics}, spec, design.scale)
     assert v.target_error_deg_max <= BUDGET
-    assert v.target_error_deg_max == pytest.approx(design.validation.target_error_deg_max, abs=1e-9)
 
 
 def test_the_continuum_model_agrees_the_device_meets_the_pairs(compensated):

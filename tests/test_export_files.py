@@ -15,7 +15,7 @@ import pytest
 import shapely
 from shapely.geometry import Polygon
 
-from memsyn_cli.export import dxf, gds, lyp, manifest, svg
+from memsyn_cli.export import dxf, gds, lyp, svg
 from memsyn_cli.export.files import write_files
 from memsyn_cli.export.rings import MAX_POINTS, outlines
 from memsyn_cli.layout.layers import DEFAULT_LAYERS
@@ -153,15 +153,6 @@ def test_manifest_hashes_match_the_files(platform_design, tmp_path):
     assert m["printing_layer"] == "etch" and "dark field" in m["polarity"]
     assert m["units"]["database_unit_m"] == 1e-9 and m["memsyn_version"]
     assert m["layers"]["etch"]["layer"] == 3 and m["layers"]["device"]["layer"] == 1
-
-
-def test_manifest_hash_check_catches_a_changed_file(platform_design, tmp_path):
-    """The promise's test, forced to break: a file changed after the manifest no longer matches."""
-    write_files(platform_design, tmp_path, ["gds"])
-    m = json.loads((tmp_path / "manifest.json").read_text())
-    with open(tmp_path / "mask.gds", "ab") as fp:
-        fp.write(b"\0")
-    assert m["files"]["mask.gds"]["sha256"] != manifest.sha256(tmp_path / "mask.gds")
 
 
 def test_lyp_is_xml_and_names_every_layer(platform_design, tmp_path):

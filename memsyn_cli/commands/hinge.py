@@ -88,13 +88,10 @@ def run(specs: list[Path], as_json: bool, out: Path | None, quiet: bool = False,
     opts = batch.Options(out=folder, jobs=jobs or batch.default_jobs(), quiet=quiet or as_json, junit=junit,
                          force=force or as_json, debug=debug, columns=COLUMNS, what="hinges", suite="memsyn hinge")
     try:
-        if as_json:
-            import contextlib
-            import io
+        import contextlib
+        import io
 
-            with contextlib.redirect_stdout(io.StringIO()):
-                code, results = batch.run("hinge", specs, opts, lambda p, g, i: prepare(p, g, i, folder is not None))
-        else:
+        with contextlib.redirect_stdout(io.StringIO()) if as_json else contextlib.nullcontext():
             code, results = batch.run("hinge", specs, opts, lambda p, g, i: prepare(p, g, i, folder is not None))
     except InputError as err:
         return error(err)

@@ -143,12 +143,6 @@ def point_errors(p: Problem, prb, validation) -> np.ndarray:
     return out
 
 
-def freudenstein_residual(K, phi, psi) -> float:
-    """max |K1 cos ψ − K2 cos φ + K3 − cos(φ − ψ)| (textbook form, link angles in rad)."""
-    phi, psi = np.asarray(phi, float), np.asarray(psi, float)
-    return float(np.max(np.abs(K[0] * np.cos(psi) - K[1] * np.cos(phi) + K[2] - np.cos(phi - psi))))
-
-
 @dataclass
 class Broyden:
     """The secant iteration on the free shifts x (rad) for the device's errors r(x) (rad)."""

@@ -33,7 +33,6 @@ class Drawn:
     bodies: dict[str, Polygon]  # link name -> rigid body
     beams: dict[str, Polygon]  # joint name -> beam as drawn (reaching into its pads)
     checks: list[Check]
-    flexible: dict[str, Polygon] = dataclasses.field(default_factory=dict)  # joint -> beam face to face
     holes: list[Polygon] = dataclasses.field(default_factory=list)  # SOI release holes (in the bodies already)
 
     @property
