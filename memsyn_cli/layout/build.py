@@ -140,7 +140,7 @@ def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_li
     checks += _clearance(bodies, parts, by_joint, trench, tol)
     checks.append(_min_line(bodies, parts, min_line, tol))
     checks += _motion(prb, bodies)
-    return Drawn(bodies, {j: p.drawn_beam for j, p in parts.items()}, checks, {j: p.beam for j, p in parts.items()}, holes)
+    return Drawn(bodies, {j: p.drawn_beam for j, p in parts.items()}, checks, holes)
 
 
 def _release(prb, bodies, parts, by_joint, process, trench, min_line, tol):
