@@ -1,73 +1,243 @@
-"""`memsyn verify DIR`: the mask in DIR (mask.gds + design.json) checked again by KLayout, an
-independent DRC engine (the optional `verify` extra: pip install 'memsyn[verify]', klayout, GPL-3),
-and compared with memsyn's own DRC: the same width and space rules (KLayout's Euclidian metric,
-grace = arc chord tolerance + 1 nm) on the merged device + anchor silicon, and the count of merged
-bodies. Exit 0 when both engines find no violation and one body, 1 otherwise, 2 bad input or no
-klayout.
+"""`memsyn verify DIR [--json]`: the mask in DIR (mask.gds + design.json) judged by two DRC engines,
+memsyn's own (memsyn_cli.layout.drc) and KLayout's (the optional `verify` extra: pip install
+'memsyn[verify]', klayout, GPL-3), rule by rule, and compared.
+
+Like with like: both engines read the same mask.gds (the process, layer map and arc tolerance from
+the design.json beside it; `memsyn_cli.commands.drc.inputs`), on the same layers, with the same
+limits (`drc.rules_for`). KLayout's side uses its own API only, on the merged device + anchor
+silicon (`Region.merged(min_coherence=True)`: bodies that touch at a corner stay two, as in
+GEOS's union) or, for the per-polygon rules, on every mapped layer as read:
+
+| rule         | KLayout                                                                   |
+|--------------|---------------------------------------------------------------------------|
+| validity     | `strange_polygon_check` (self-overlapping / non-orientable parts)          |
+| vertices     | points per polygon as read > `drc.MAX_VERTICES`                            |
+| grid         | `grid_check` on the 1 nm grid (a 1 nm database unit cannot be off it)      |
+| width        | `width_check(min line - grace)`, Euclidian, unshielded                     |
+| space        | `isolated_check(min trench - grace)` (between two bodies)                  |
+| notch        | `notch_check(min trench - grace)` (between two parts of one body)          |
+| acute-angle  | `corners_dots`: turns of more than 90° (corners under 90°), either side    |
+| min-area     | `with_area(nil, min area)`                                                 |
+| min-hole     | `holes().with_area(nil, min hole)`                                         |
+| aspect-ratio | `space_check(depth / max aspect - grace)` when that exceeds the min trench |
+| bodies       | `count()` of the merged silicon: 1                                         |
+
+grace = arc chord tolerance + 1 nm. memsyn, like KLayout's Euclidian metric, checks two edges that
+make less than 90° with each other; two *adjacent* edges (a corner) are its `acute-angle` rule, which
+KLayout's width/space checks report as a pair at distance 0 sharing the corner: those pairs are left
+out of KLayout's width/space/notch counts (KLayout's `corners_dots` counts the corner itself).
+Counts are not in the same unit (memsyn: one per neighbourhood; KLayout: edge pairs, corners,
+polygons): two engines agree on a rule when both find it clean or both find it violated (bodies: the
+same number). KLayout's reader drops repeated vertices, so a repeated vertex is a memsyn-only
+`validity` finding (it shows as a disagreement).
+
+memsyn-only (KLayout cannot judge them): hinge connectivity (needs the design.json's tags:
+`drc.tagged_of_layout`), and on SOI `release-free` and `anchor-survives` (memsyn_cli.layout.release).
+
+Exit 0 when both engines are clean on every rule and agree (and the memsyn-only rules pass), 1
+otherwise, 2 bad input or no klayout.
 """
 
 from __future__ import annotations
 
+import math
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import typer
 
 from memsyn_cli.commands import error
 
+COMPARED = ("validity", "vertices", "grid", "width", "space", "notch", "acute-angle", "min-area", "min-hole",
+            "aspect-ratio", "bodies")
+SHOWN = 3  # KLayout violation locations printed per rule
+
 
 def register(app: typer.Typer) -> None:
     @app.command("verify")
-    def verify_cmd(folder: Path = typer.Argument(..., help="A design folder written by `memsyn synth` (mask.gds, design.json).")):
-        """Check the mask with KLayout's DRC (optional `verify` extra) and compare with memsyn's."""
-        raise typer.Exit(run(folder))
+    def verify_cmd(folder: Path = typer.Argument(..., help="A design folder written by `memsyn synth` (mask.gds, design.json)."),
+                   as_json: bool = typer.Option(False, "--json", help="Print the comparison as JSON.")):
+        """Check the mask with KLayout's DRC (optional `verify` extra), rule by rule, and compare with memsyn's."""
+        raise typer.Exit(run(folder, as_json))
 
 
-def klayout_check(gds: Path, layers: list[tuple[int, int]], min_line: float, min_trench: float, grace: float) -> dict:
-    """KLayout's view of the merged silicon: bodies, width and space (notch included) violations."""
+@dataclass(frozen=True)
+class Row:
+    rule: str
+    memsyn: int
+    klayout: int | None  # None: memsyn-only
+    note: str = ""
+    klayout_at: list[tuple[float, float]] = field(default_factory=list)  # every KLayout finding, µm
+    memsyn_at: list[tuple[float, float]] = field(default_factory=list)  # every memsyn finding, µm
+
+    @property
+    def where(self) -> list[tuple[float, float]]:
+        """The first distinct locations shown: KLayout's, or memsyn's for a memsyn-only rule."""
+        return list(dict.fromkeys(self.memsyn_at if self.klayout is None else self.klayout_at))[:SHOWN]
+
+    @property
+    def agree(self) -> bool:
+        if self.klayout is None:
+            return True
+        return self.memsyn == self.klayout if self.rule == "bodies" else (self.memsyn > 0) == (self.klayout > 0)
+
+    @property
+    def clean(self) -> bool:
+        if self.rule == "bodies":
+            return self.memsyn == 1 and self.klayout == 1
+        return self.memsyn == 0 and not self.klayout
+
+
+# ---------------------------------------------------------------- KLayout's side
+
+def _region(ly, top, layers, merged_semantics=True):
+    import klayout.db as kdb
+
+    r = kdb.Region()
+    for l, d in layers:
+        r += kdb.Region(top.begin_shapes_rec(ly.layer(l, d)))
+    r.merged_semantics = merged_semantics
+    return r
+
+
+def _corner_pair(ep) -> bool:
+    """An edge pair of two adjacent edges: they share the corner point (KLayout reports an acute corner
+    so, at distance 0); memsyn counts it under `acute-angle`."""
+    a, b = ep.first, ep.second
+    return ep.distance() == 0 and bool({(a.p1.x, a.p1.y), (a.p2.x, a.p2.y)} & {(b.p1.x, b.p1.y), (b.p2.x, b.p2.y)})
+
+
+def klayout_rules(gds: Path, lmap: dict[str, tuple[int, int]], rules, silicon=("device", "anchor")) -> dict:
+    """KLayout's findings per rule on the mask: {rule: [(x, y) µm, ...]} for every rule of COMPARED but
+    `bodies`, which is the merged silicon's polygon count (and `dbu`, the file's database unit, µm); `aspect-ratio` is None when the rule is not
+    active (depth / aspect at most the min trench: the space and notch rules cover it)."""
     import klayout.db as kdb
 
     ly = kdb.Layout()
     ly.read(str(gds))
     top = ly.top_cell()
-    region = kdb.Region()
-    for l, d in layers:
-        region += kdb.Region(top.begin_shapes_rec(ly.layer(l, d)))
-    region = region.merged()
     dbu = ly.dbu
+    at = lambda b: (b.center().x * dbu, b.center().y * dbu)  # noqa: E731
+    pairs = lambda eps: [at(e.bbox()) for e in eps.each() if not _corner_pair(e)]  # noqa: E731
+    out: dict = {"validity": [], "vertices": [], "grid": []}
+    g = round(rules.grid_um / dbu)
+    for ld in lmap.values():  # per polygon as read, on every mapped layer
+        raw = _region(ly, top, [ld], merged_semantics=False)
+        out["validity"] += [at(p.bbox()) for p in raw.strange_polygon_check().each()]
+        out["vertices"] += [at(p.bbox()) for p in raw.each() if p.num_points() > rules.max_vertices]
+        out["grid"] += [at(e.bbox()) for e in raw.grid_check(g, g).each()] if g > 1 else []
+    # merged with minimum coherence: bodies that touch only at a corner stay two (as GEOS's union)
+    si = _region(ly, top, [lmap[n] for n in silicon if n in lmap]).merged(True, 0)
+    d = lambda um: int(round(um / dbu))  # noqa: E731
+    opts = (False, kdb.Metrics.Euclidian, None, None, None, False)  # edge parts, Euclidian, 90°, no projection, unshielded
+    w, gap = d(rules.min_line_um - rules.grace_um), d(rules.min_trench_um - rules.grace_um)
+    out["width"] = pairs(si.width_check(w, *opts))
+    out["space"] = pairs(si.isolated_check(gap, *opts))
+    out["notch"] = pairs(si.notch_check(gap, *opts))
+    # a corner under 90° is a turn of more than 90°, left (concave: the trench side) or right (convex)
+    out["acute-angle"] = [at(e.bbox()) for e in si.corners_dots(90.0, 180.0, False, True, False, True).each()]
+    area = lambda um2: int(math.ceil(um2 / dbu ** 2))  # noqa: E731 (integer dbu²: area < limit)
+    out["min-area"] = [at(p.bbox()) for p in si.with_area(None, area(rules.min_area_um2), False).each()]
+    out["min-hole"] = [at(p.bbox()) for p in si.holes().with_area(None, area(rules.min_hole_um2), False).each()]
+    opening = rules.depth_um / rules.max_aspect
+    out["aspect-ratio"] = pairs(si.space_check(d(opening - rules.grace_um), *opts)) \
+        if opening > rules.min_trench_um + 1e-12 else None
+    out["bodies"] = si.count()
+    out["dbu"] = dbu
+    return out
+
+
+def klayout_check(gds: Path, layers: list[tuple[int, int]], min_line: float, min_trench: float, grace: float) -> dict:
+    """KLayout's width and space (notch included) on the merged silicon with its default options, and the
+    body count: the check a new user tries first (issue 11), kept for the tests of the mask geometry."""
+    import klayout.db as kdb
+
+    ly = kdb.Layout()
+    ly.read(str(gds))
+    region = _region(ly, ly.top_cell(), layers).merged()
+    dbu = ly.dbu
+    where = lambda ep: (ep.bbox().center().x * dbu, ep.bbox().center().y * dbu)  # noqa: E731
     w = region.width_check(int(round((min_line - grace) / dbu)))
     s = region.space_check(int(round((min_trench - grace) / dbu)))
-    where = lambda ep: (ep.bbox().center().x * dbu, ep.bbox().center().y * dbu)  # noqa: E731
     return {"bodies": region.count(), "width": [where(e) for e in w.each()], "space": [where(e) for e in s.each()]}
 
 
-def run(folder: Path) -> int:
+# ---------------------------------------------------------------- the comparison
+
+def compare(folder: Path) -> tuple[list[Row], object]:
+    """The rows of the comparison (compared rules, then memsyn-only ones) and the rules. InputError for
+    a folder memsyn cannot read."""
     from memsyn_cli.commands.drc import inputs
-    from memsyn_cli.errors import InputError
+    from memsyn_cli.design import load
     from memsyn_cli.layout import drc
+
+    gds = folder / "mask.gds"
+    layers, rules, _, lmap, _, process, _ = inputs(gds)  # the process and layer map of the design.json beside it
+    design = load(folder / "design.json")
+    ours = drc.check(layers, rules, 1, None)
+    mine = {r: [(v.x, v.y) for v in ours.violations if v.rule == ("connectivity" if r == "bodies" else r)] for r in COMPARED}
+    kl = klayout_rules(gds, lmap, rules, drc.SILICON)
+    notes = {"validity": "KLayout: self-overlapping parts only (its reader drops repeated vertices)",
+             "grid": f"off the {rules.grid_um * 1e3:g} nm grid (the file's database unit: {kl['dbu'] * 1e3:g} nm)",
+             "width": f"< {rules.min_line_um:g} µm", "space": f"< {rules.min_trench_um:g} µm, two bodies",
+             "notch": f"< {rules.min_trench_um:g} µm, one body", "acute-angle": "corners under 90°",
+             "min-area": f"< {rules.min_area_um2:.4g} µm²", "min-hole": f"< {rules.min_hole_um2:.4g} µm²",
+             "vertices": f"> {rules.max_vertices} per polygon", "bodies": "merged device + anchor silicon"}
+    rows = []
+    for r in COMPARED:
+        if r == "bodies":
+            rows.append(Row(r, ours.bodies, kl["bodies"], notes[r], memsyn_at=mine[r]))
+        elif r == "aspect-ratio" and kl[r] is None:
+            rows.append(Row(r, len(mine[r]), 0, f"inactive: {rules.depth_um:g} µm / {rules.max_aspect:g} is at most "
+                                                 f"the {rules.min_trench_um:g} µm trench (space and notch cover it)",
+                            memsyn_at=mine[r]))
+        else:
+            note = notes.get(r) or (f"openings < {rules.depth_um / rules.max_aspect:g} µm" if r == "aspect-ratio" else "")
+            rows.append(Row(r, len(mine[r]), len(kl[r]), note, kl[r], mine[r]))
+    if design.layout is not None:
+        hinge = drc.hinge_connectivity(drc.tagged_of_layout(design.layout))
+        rows.append(Row("hinge-connectivity", len(hinge), None, "memsyn-only: links joined through hinges only "
+                        "(the design.json's tags)", memsyn_at=[(v.x, v.y) for v in hinge]))
+    else:
+        rows.append(Row("hinge-connectivity", 0, None, "memsyn-only: not checked (the design.json has no layout)"))
+    if process.etch == "soi":
+        from memsyn_cli.layout import release
+
+        for c in release.written_checks(layers, process):
+            rows.append(Row(c.name, 0 if c.passed else 1, None, f"memsyn-only (SOI release): {c.detail}"))
+    return rows, rules
+
+
+def run(folder: Path, as_json: bool = False) -> int:
+    import json
+
+    from memsyn_cli.errors import InputError
 
     try:
         import klayout.db  # noqa: F401
     except ImportError:
         return error("memsyn verify needs KLayout's Python module: pip install 'memsyn[verify]' (klayout, GPL-3)")
-    gds = folder / "mask.gds"
-    if not gds.is_file() or not (folder / "design.json").is_file():
+    if not (folder / "mask.gds").is_file() or not (folder / "design.json").is_file():
         return error(f"{folder}: needs mask.gds and design.json (a folder written by `memsyn synth`)")
     try:
-        layers, rules, tagged, lmap, *_ = inputs(folder / "design.json")
+        rows, rules = compare(folder)
     except InputError as err:
         return error(err)
-    ours = drc.check(layers, rules, 1, tagged or None)
-    kl = klayout_check(gds, [lmap[n] for n in drc.SILICON if n in lmap], rules.min_line_um, rules.min_trench_um, rules.grace_um)
-    by = lambda *names: [v for v in ours.violations if v.rule in names]  # noqa: E731
-    ours_w = by("width") + [v for v in by("acute-angle") if v.detail == "silicon corner"]
-    ours_s = by("space", "notch") + [v for v in by("acute-angle") if v.detail == "trench corner"]
-    typer.echo(f"{folder}: merged silicon bodies: memsyn {ours.bodies}, KLayout {kl['bodies']}")
-    typer.echo(f"  width < {rules.min_line_um:g} µm: memsyn {len(ours_w)} places, KLayout {len(kl['width'])} edge pairs")
-    typer.echo(f"  space < {rules.min_trench_um:g} µm: memsyn {len(ours_s)} places, KLayout {len(kl['space'])} edge pairs")
-    agree = (ours.bodies == kl["bodies"]) and (not ours_w) == (not kl["width"]) and (not ours_s) == (not kl["space"])
-    for x, y in (kl["width"] + kl["space"])[:10]:
-        typer.echo(f"  KLayout violation at ({x:.3f}, {y:.3f}) µm")
-    clean = kl["bodies"] == 1 and not kl["width"] and not kl["space"] and ours.passed
-    typer.echo(f"  {'the two engines agree' if agree else 'the two engines DISAGREE'}; "
-               f"{'clean' if clean else 'NOT clean'}")
+    agree = all(r.agree for r in rows)
+    clean = all(r.clean for r in rows)
+    if as_json:
+        typer.echo(json.dumps({"folder": str(folder), "agree": agree, "clean": clean, "rules": [
+            {"rule": r.rule, "memsyn": r.memsyn, "klayout": r.klayout, "agree": r.agree, "clean": r.clean,
+             "where_um": [[round(x, 3), round(y, 3)] for x, y in r.where], "note": r.note} for r in rows]}, indent=1))
+    else:
+        typer.echo(f"{folder}/mask.gds: memsyn's DRC and KLayout's, rule by rule (grace {rules.grace_um * 1e3:.0f} nm)")
+        typer.echo(f"  {'rule':<19}{'memsyn':>7}{'KLayout':>9}  {'verdict':<9}note")
+        for r in rows:
+            kl = "-" if r.klayout is None else str(r.klayout)
+            verdict = "agree" if r.agree and r.klayout is not None else "DISAGREE" if not r.agree else ""
+            typer.echo(f"  {r.rule:<19}{r.memsyn:>7}{kl:>9}  {verdict:<9}{r.note}")
+            for x, y in r.where:
+                typer.echo(f"  {'':<19}{'':>16}  at ({x:.3f}, {y:.3f}) µm")
+        typer.echo(f"  {'the two engines agree' if agree else 'the two engines DISAGREE'}; "
+                   f"{'clean' if clean else 'NOT clean'}")
     return 0 if clean and agree else 1
