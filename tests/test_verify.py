@@ -107,6 +107,7 @@ def test_a_synthesised_mask_is_clean_for_both_engines(folder, cli):
     assert code == 0 and got["clean"] and got["agree"] and {r["rule"] for r in got["rules"]} == set(by)
 
 
+@pytest.mark.filterwarnings("ignore:Saved file uses unofficially supported extensions")  # the 9000-vertex boundary
 def test_each_seeded_violation_is_found_by_both_engines(folder, tmp_path, cli):
     """One seed per rule, in one copy of the mask (written at 0.1 nm so that a vertex can be off the
     1 nm grid): each engine must report that rule at that seed."""
