@@ -90,12 +90,14 @@ class Row:
 
 # ---------------------------------------------------------------- KLayout's side
 
-def _region(ly, top, layers, merged_semantics=True):
+def _region(ly, layers, merged_semantics=True):
+    """The shapes of `layers` in every top cell, flattened (as memsyn's GDS reader takes them)."""
     import klayout.db as kdb
 
     r = kdb.Region()
-    for l, d in layers:
-        r += kdb.Region(top.begin_shapes_rec(ly.layer(l, d)))
+    for top in ly.top_cells():
+        for l, d in layers:
+            r += kdb.Region(top.begin_shapes_rec(ly.layer(l, d)))
     r.merged_semantics = merged_semantics
     return r
 
@@ -114,20 +116,24 @@ def klayout_rules(gds: Path, lmap: dict[str, tuple[int, int]], rules, silicon=("
     import klayout.db as kdb
 
     ly = kdb.Layout()
-    ly.read(str(gds))
-    top = ly.top_cell()
+    try:
+        ly.read(str(gds))
+    except RuntimeError as exc:  # KLayout's own message for a file it cannot read
+        from memsyn_cli.errors import InputError
+
+        raise InputError(f"KLayout cannot read it: {exc}", "", str(gds)) from None
     dbu = ly.dbu
     at = lambda b: (b.center().x * dbu, b.center().y * dbu)  # noqa: E731
     pairs = lambda eps: [at(e.bbox()) for e in eps.each() if not _corner_pair(e)]  # noqa: E731
     out: dict = {"validity": [], "vertices": [], "grid": []}
     g = round(rules.grid_um / dbu)
     for ld in lmap.values():  # per polygon as read, on every mapped layer
-        raw = _region(ly, top, [ld], merged_semantics=False)
+        raw = _region(ly, [ld], merged_semantics=False)
         out["validity"] += [at(p.bbox()) for p in raw.strange_polygon_check().each()]
         out["vertices"] += [at(p.bbox()) for p in raw.each() if p.num_points() > rules.max_vertices]
         out["grid"] += [at(e.bbox()) for e in raw.grid_check(g, g).each()] if g > 1 else []
     # merged with minimum coherence: bodies that touch only at a corner stay two (as GEOS's union)
-    si = _region(ly, top, [lmap[n] for n in silicon if n in lmap]).merged(True, 0)
+    si = _region(ly, [lmap[n] for n in silicon if n in lmap]).merged(True, 0)
     d = lambda um: int(round(um / dbu))  # noqa: E731
     opts = (False, kdb.Metrics.Euclidian, None, None, None, False)  # edge parts, Euclidian, 90°, no projection, unshielded
     w, gap = d(rules.min_line_um - rules.grace_um), d(rules.min_trench_um - rules.grace_um)
@@ -154,7 +160,7 @@ def klayout_check(gds: Path, layers: list[tuple[int, int]], min_line: float, min
 
     ly = kdb.Layout()
     ly.read(str(gds))
-    region = _region(ly, ly.top_cell(), layers).merged()
+    region = _region(ly, layers).merged()
     dbu = ly.dbu
     where = lambda ep: (ep.bbox().center().x * dbu, ep.bbox().center().y * dbu)  # noqa: E731
     w = region.width_check(int(round((min_line - grace) / dbu)))
