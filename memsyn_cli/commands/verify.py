@@ -109,15 +109,18 @@ def _corner_pair(ep) -> bool:
     return ep.distance() == 0 and bool({(a.p1.x, a.p1.y), (a.p2.x, a.p2.y)} & {(b.p1.x, b.p1.y), (b.p2.x, b.p2.y)})
 
 
-def klayout_rules(gds: Path, lmap: dict[str, tuple[int, int]], rules, silicon=("device", "anchor")) -> dict:
+def klayout_rules(gds: Path, lmap: dict[str, tuple[int, int]], rules, silicon=("device", "anchor"), warn: bool = True) -> dict:
     """KLayout's findings per rule on the mask: {rule: [(x, y) µm, ...]} for every rule of COMPARED but
     `bodies`, which is the merged silicon's polygon count (and `dbu`, the file's database unit, µm); `aspect-ratio` is None when the rule is not
-    active (depth / aspect at most the min trench: the space and notch rules cover it)."""
+    active (depth / aspect at most the min trench: the space and notch rules cover it). `warn`: KLayout's
+reader prints its warnings (on stdout)."""
     import klayout.db as kdb
 
     ly = kdb.Layout()
+    load = kdb.LoadLayoutOptions()
+    load.warn_level = 1 if warn else 0
     try:
-        ly.read(str(gds))
+        ly.read(str(gds), load)
     except RuntimeError as exc:  # KLayout's own message for a file it cannot read
         from memsyn_cli.errors import InputError
 
@@ -170,7 +173,7 @@ def klayout_check(gds: Path, layers: list[tuple[int, int]], min_line: float, min
 
 # ---------------------------------------------------------------- the comparison
 
-def compare(folder: Path) -> tuple[list[Row], object]:
+def compare(folder: Path, warn: bool = True) -> tuple[list[Row], object]:
     """The rows of the comparison (compared rules, then memsyn-only ones) and the rules. InputError for
     a folder memsyn cannot read."""
     from memsyn_cli.commands.drc import inputs
@@ -182,7 +185,7 @@ def compare(folder: Path) -> tuple[list[Row], object]:
     design = load(folder / "design.json")
     ours = drc.check(layers, rules, 1, None)
     mine = {r: [(v.x, v.y) for v in ours.violations if v.rule == ("connectivity" if r == "bodies" else r)] for r in COMPARED}
-    kl = klayout_rules(gds, lmap, rules, drc.SILICON)
+    kl = klayout_rules(gds, lmap, rules, drc.SILICON, warn)
     notes = {"validity": "KLayout: self-overlapping parts only (its reader drops repeated vertices)",
              "grid": f"off the {rules.grid_um * 1e3:g} nm grid (the file's database unit: {kl['dbu'] * 1e3:g} nm)",
              "width": f"< {rules.min_line_um:g} µm", "space": f"< {rules.min_trench_um:g} µm, two bodies",
@@ -226,7 +229,7 @@ def run(folder: Path, as_json: bool = False) -> int:
     if not (folder / "mask.gds").is_file() or not (folder / "design.json").is_file():
         return error(f"{folder}: needs mask.gds and design.json (a folder written by `memsyn synth`)")
     try:
-        rows, rules = compare(folder)
+        rows, rules = compare(folder, warn=not as_json)  # --json: stdout is the JSON alone
     except InputError as err:
         return error(err)
     agree = all(r.agree for r in rows)
