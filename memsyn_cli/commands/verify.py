@@ -111,9 +111,9 @@ def _corner_pair(ep) -> bool:
 
 def klayout_rules(gds: Path, lmap: dict[str, tuple[int, int]], rules, silicon=("device", "anchor"), warn: bool = True) -> dict:
     """KLayout's findings per rule on the mask: {rule: [(x, y) µm, ...]} for every rule of COMPARED but
-    `bodies`, which is the merged silicon's polygon count (and `dbu`, the file's database unit, µm); `aspect-ratio` is None when the rule is not
-    active (depth / aspect at most the min trench: the space and notch rules cover it). `warn`: KLayout's
-reader prints its warnings (on stdout)."""
+    `bodies`, which is the merged silicon's polygon count (and `dbu`, the file's database unit, µm);
+    `aspect-ratio` is None when the rule is not active (depth / aspect at most the min trench: the
+    space and notch rules cover it). `warn`: KLayout's reader prints its warnings (on stdout)."""
     import klayout.db as kdb
 
     ly = kdb.Layout()
@@ -203,6 +203,9 @@ def compare(folder: Path, warn: bool = True) -> tuple[list[Row], object]:
         else:
             note = notes.get(r) or (f"openings < {rules.depth_um / rules.max_aspect:g} µm" if r == "aspect-ratio" else "")
             rows.append(Row(r, len(mine[r]), len(kl[r]), note, kl[r], mine[r]))
+    for r in [r for r in ours.checked if r not in COMPARED and r != "connectivity"]:  # a rule KLayout is not given
+        found = [(v.x, v.y) for v in ours.violations if v.rule == r]
+        rows.append(Row(r, len(found), None, "memsyn-only", memsyn_at=found))
     if design.layout is not None:
         hinge = drc.hinge_connectivity(drc.tagged_of_layout(design.layout))
         rows.append(Row("hinge-connectivity", len(hinge), None, "memsyn-only: links joined through hinges only "
