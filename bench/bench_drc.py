@@ -6,22 +6,16 @@ from __future__ import annotations
 
 import functools
 
+import large_mask
 import numpy as np
-import shapely
 from run import Case
 
-from memsyn_cli.layout import drc, release
-from memsyn_cli.spec.material import ProcessSpec
+from memsyn_cli.layout import drc
 
 
 @functools.cache
 def _platform():
-    from memsyn_cli.pipeline import run
-    from memsyn_cli.spec.design import DesignSpec
-    from memsyn_cli.spec.loader import load
-
-    spec, _ = load("specs/platform_3dof.yaml", DesignSpec)
-    d = run(spec)
+    spec, d = large_mask.platform()
     return d, drc.rules_for(spec.process, spec.layout.arc_tolerance_um)
 
 
@@ -35,19 +29,9 @@ def _array():
         for p in d.layout.layers[name].polygons:
             ext = np.asarray(p.exterior)
             items += [(np.round(ext + (i * step, j * step), 3), [], p.tag) for i in range(10) for j in range(10)]
-    # the plate's holes at the platform's own rules (RIE 50 µm: 10 µm trench), released by an 8 µm undercut
-    soi = ProcessSpec(etch="soi", depth_um=50, release_hole_um=rules.min_trench_um, undercut_um=8.0)
-    plate, holes = release.plate(1000.0, soi, soi.min_line_um)
-    off = (round(x0) - 1100.0, round(y0))  # left of the array, clear of it, on the grid
-    strips = []  # the perforated plate in 10 strips (each well under 4000 vertices with its holes)
-    xs = np.linspace(0, 1000, 11)
-    perforated = plate.difference(shapely.union_all(holes))
-    for a, b in zip(xs, xs[1:]):
-        s = shapely.clip_by_rect(perforated, a, 0, b, 1000)
-        for g in getattr(s, "geoms", [s]):
-            g = shapely.geometry.polygon.orient(g)
-            strips.append((np.asarray(g.exterior.coords)[:-1] + off, [np.asarray(r.coords)[:-1] + off for r in g.interiors], "plate"))
-    return {"device": items + strips}, rules, len(holes)
+    # the plate's holes at the platform's own rules (RIE 50 µm: 10 µm trench), left of the array, clear of it
+    plate = large_mask.plate(rules.min_trench_um, (round(x0) - 1100.0, round(y0)))
+    return {"device": items + plate["device"]}, rules, len(plate["release"])
 
 
 def _drc_array():

@@ -14,6 +14,7 @@ its own) and prints a table of times, peak RSS and ratios.
 
 from __future__ import annotations
 
+import functools
 import os
 import resource
 import subprocess
@@ -28,6 +29,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE.parent))
 sys.path.insert(0, str(HERE))
 
+import large_mask  # noqa: E402
 from run import Case  # noqa: E402
 
 TMP = Path(tempfile.mkdtemp(prefix="memsyn-bench-export-"))
@@ -109,18 +111,8 @@ def raw_dxf(n: int):
     doc.saveas(str(TMP / f"r{n}.dxf"))
 
 
-_PLATFORM = {}
-
-
 def platform():
-    if not _PLATFORM:
-        from memsyn_cli.pipeline import run
-        from memsyn_cli.spec.design import DesignSpec
-        from memsyn_cli.spec.loader import load
-
-        spec, _ = load(HERE.parent / "specs" / "platform_3dof.yaml", DesignSpec)
-        _PLATFORM["d"] = run(spec)
-    return _PLATFORM["d"]
+    return large_mask.platform()[1]
 
 
 def export_design(n: int):
@@ -142,29 +134,80 @@ def export_design(n: int):
         shutil.copy(TMP / f"export{n}.png", os.environ["MEMSYN_BENCH_KEEP"])
 
 
-def array_10x10():
-    """The platform device's die (device, anchor, etch, text...) stepped 10 x 10."""
+@functools.cache
+def array_layout():
+    """The large mask of issue 11: the platform's die (device, anchor, etch, text, die...) stepped
+    10 x 10, and left of it the 1 mm released plate (device strips with their holes, the holes on
+    release, the holes and the plate's trench band on etch)."""
     from memsyn_cli.layout.model import LayerData, Layout, PolygonData
 
-    d = platform()
+    spec, d = large_mask.platform()
     x0, y0, x1, y1 = d.layout.extent()
     pitch = np.array([x1 - x0, y1 - y0])
+    plate = large_mask.plate(spec.process.trench_um, (round(x0) - 1100.0, round(y0)), spec.process.trench_um)
     layers = {}
     for name, layer in d.layout.layers.items():
         polys = [PolygonData(p.exterior + off, [h + off for h in p.holes], p.tag)
                  for i in range(10) for j in range(10) for off in [pitch * (i, j)] for p in layer.polygons]
+        polys += [PolygonData(e, h, t) for e, h, t in plate.get(name, [])]
         layers[name] = LayerData(layer=layer.layer, datatype=layer.datatype, polygons=polys)
     return Layout(layers=layers)
 
 
-def array_files():
+@functools.cache
+def array_rings() -> list[tuple[int, int, np.ndarray]]:
+    """The array's polygons as the files hold them (keyholed, split at 4000 vertices): the peers' input."""
+    from memsyn_cli.export.rings import outlines
+
+    return [(layer.layer, layer.datatype, pts) for layer in array_layout().layers.values()
+            for p in layer.polygons for pts in outlines(p)]
+
+
+def memsyn_array(fmt: str):
     from memsyn_cli.export import dxf, gds
 
-    layout = array_10x10()
-    gds.write(layout, "array", TMP / "array.gds")
-    gds.write_oas(layout, "array", TMP / "array.oas")
-    dxf.write(layout, TMP / "array.dxf")
-    return layout
+    writer = {"gds": gds.write, "oas": gds.write_oas}.get(fmt)
+    if writer:
+        writer(array_layout(), "array", TMP / f"array.{fmt}")
+    else:
+        dxf.write(array_layout(), TMP / "array.dxf")
+    return array_layout()
+
+
+def raw_array(fmt: str):
+    """The array's final rings written by gdstk / ezdxf directly, with memsyn's options; "gds-complex":
+    the rings handed to gdstk as complex arrays, as memsyn's writer does (gdstk reads those ~4x faster)."""
+    if fmt == "dxf":
+        import ezdxf
+
+        doc = ezdxf.new("R2010", units=13)
+        msp = doc.modelspace()
+        for layer, datatype, pts in array_rings():
+            lname = f"L{layer}D{datatype}"
+            if lname not in doc.layers:
+                doc.layers.add(lname)
+            msp.add_lwpolyline(pts.tolist(), close=True, dxfattribs={"layer": lname})
+        doc.saveas(str(TMP / "array-raw.dxf"))
+        return
+    import gdstk
+
+    lib = gdstk.Library(unit=1e-6, precision=1e-9)
+    cell = lib.new_cell("array")
+    if fmt == "gds-complex":
+        cell.add(*[gdstk.Polygon(pts.view(np.complex128)[:, 0], layer=layer, datatype=datatype)
+                   for layer, datatype, pts in array_rings()])
+    else:
+        cell.add(*[gdstk.Polygon(pts, layer=layer, datatype=datatype) for layer, datatype, pts in array_rings()])
+    if fmt.startswith("gds"):
+        lib.write_gds(str(TMP / "array-raw.gds"), max_points=4000)
+    else:
+        lib.write_oas(str(TMP / "array-raw.oas"), compression_level=6, detect_rectangles=True, detect_trapezoids=True,
+                      validation="crc32")
+
+
+def _array_note(layout) -> str:
+    holes = sum(len(p.holes) for layer in layout.layers.values() for p in layer.polygons)
+    return f"{layout.n_polygons} polygons, {holes} holes, {sum(l.n_vertices for l in layout.layers.values())} vertices"
 
 
 SIZES = [1000, 10_000] + ([100_000] if os.environ.get("MEMSYN_BENCH_BIG") else [])
@@ -182,9 +225,10 @@ for _n in SIZES:
         Case(f"export: design with {_n} polygons to GDS + preview.png", lambda n=_n: export_design(n), repeat=1,
              peer=lambda n=_n: raw_gds(n), peer_name="raw gdstk GDS", setup=lambda n=_n: (arrays(n), platform())),
     ]
-CASES.append(Case("export: 10 x 10 platform dies to GDS + OASIS + DXF", array_files, repeat=1, setup=platform,
-                  note=lambda layout: f"{layout.n_polygons} polygons, "
-                                      f"{sum(l.n_vertices for l in layout.layers.values())} vertices"))
+for _fmt, _name in (("gds", "GDS"), ("oas", "OASIS"), ("dxf", "DXF")):
+    CASES.append(Case(f"export: 10 x 10 platform dies + 1 mm plate to {_name}", lambda f=_fmt: memsyn_array(f),
+                      repeat=1, peer=lambda f=_fmt: raw_array(f), peer_name=f"raw {'ezdxf' if _fmt == 'dxf' else 'gdstk'}",
+                      target_s=None, setup=array_rings, note=_array_note))
 
 
 # --- standalone: one fresh process per step, so each peak RSS is its own --------------------------
@@ -192,46 +236,73 @@ CASES.append(Case("export: 10 x 10 platform dies to GDS + OASIS + DXF", array_fi
 STEPS = {"memsyn GDS": "memsyn_gds", "raw gdstk GDS": "raw_gds", "memsyn OASIS": "memsyn_oas",
          "raw gdstk OASIS": "raw_oas", "memsyn DXF": "memsyn_dxf", "raw ezdxf DXF": "raw_dxf",
          "export GDS+PNG": "export_design"}
+ARRAY_STEPS = {"memsyn GDS": "memsyn_array gds", "raw gdstk GDS": "raw_array gds",
+               "raw gdstk GDS (complex input)": "raw_array gds-complex", "memsyn OASIS": "memsyn_array oas",
+               "raw gdstk OASIS": "raw_array oas", "memsyn DXF": "memsyn_array dxf", "raw ezdxf DXF": "raw_array dxf"}
+PEERS = {"memsyn GDS": "raw gdstk GDS", "memsyn OASIS": "raw gdstk OASIS", "memsyn DXF": "raw ezdxf DXF",
+         "export GDS+PNG": "raw gdstk GDS"}
 
 
-def _child(fn: str, n: int) -> None:
+def _child(fn: str, arg: str) -> None:
     import ezdxf  # noqa: F401  (imports are not the step: load them first)
     import gdstk  # noqa: F401
 
     from memsyn_cli.export import dxf, gds, preview  # noqa: F401
     from memsyn_cli.export.figure import figure
 
-    arrays(n)
+    if arg.isdigit():
+        arg = int(arg)
+        arrays(arg)
+    else:  # the large mask: its layout is the stage result memsyn writes; the peers get its final rings
+        array_layout()
+        if fn == "raw_array":
+            array_rings()
     if fn == "export_design":
         platform()
         figure()  # matplotlib's first figure: font cache, backends
     base = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     t0 = time.process_time()  # CPU time: the machine is shared, wall time is noise
-    globals()[fn](n)
+    globals()[fn](arg)
     dt = time.process_time() - t0
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     print(f"{dt:.4f} {peak / 1024:.0f} {(peak - base) / 1024:.0f}")
 
 
+def _measure(steps: dict[str, str], arg: str) -> dict[str, tuple[float, int, int]]:
+    got = {}
+    for label, call in steps.items():
+        fn, *rest = call.split()
+        out = subprocess.run([sys.executable, __file__, "--child", fn, *(rest or [arg])], capture_output=True, text=True)
+        if out.returncode:
+            print(out.stderr, file=sys.stderr)
+            continue
+        t, rss, grown = out.stdout.split()
+        got[label] = (float(t), int(rss), int(grown))
+    return got
+
+
 def main(argv: list[str]) -> int:
-    sizes = [int(a) for a in argv] or [1000, 10_000]
+    """`bench_export.py [N ...] [array]`: N random polygons, and/or the large mask ("array")."""
+    sizes = [a for a in argv] or ["1000", "10000"]
     rows = []
     for n in sizes:
-        got = {}
-        for label, fn in STEPS.items():
-            if fn == "raw_dxf" and n > 10_000 and not os.environ.get("MEMSYN_BENCH_EZDXF"):
-                continue  # ezdxf takes about 30 µs a vertex here: ten minutes at 100k
-            out = subprocess.run([sys.executable, __file__, "--child", fn, str(n)], capture_output=True, text=True)
-            if out.returncode:
-                print(out.stderr, file=sys.stderr)
-                continue
-            t, rss, grown = out.stdout.split()
-            got[label] = (float(t), int(rss), int(grown))
+        if n == "array":
+            # the platform is synthesised once, the children read its design.json
+            os.environ.setdefault("MEMSYN_BENCH_DESIGN", str(TMP / "platform.json"))
+            large_mask.platform()
+            got = _measure(ARRAY_STEPS, n)
+            label_n = f"array: {_array_note(array_layout())}"
+        else:
+            steps = {k: v for k, v in STEPS.items()
+                     if not (v == "raw_dxf" and int(n) > 10_000 and not os.environ.get("MEMSYN_BENCH_EZDXF"))}
+            got = _measure(steps, n)  # raw ezdxf takes about 30 µs a vertex here: ten minutes at 100k
+            label_n = n
         for label, (t, rss, grown) in got.items():
-            peer = {"memsyn GDS": "raw gdstk GDS", "memsyn OASIS": "raw gdstk OASIS", "memsyn DXF": "raw ezdxf DXF",
-                    "export GDS+PNG": "raw gdstk GDS"}.get(label)
+            peer = PEERS.get(label)
             ratio = f"{t / got[peer][0]:.2f}x {peer}" if peer in got else ""
-            rows.append((f"{n}", label, f"{t:.3f} s", f"{rss} MiB", f"+{grown} MiB", ratio))
+            if label == "memsyn GDS" and "raw gdstk GDS (complex input)" in got:
+                ratio += f", {t / got['raw gdstk GDS (complex input)'][0]:.2f}x complex input"
+            rows.append((label_n, label, f"{t:.3f} s", f"{rss} MiB", f"+{grown} MiB", ratio))
     head = ("polygons", "step", "CPU time", "peak RSS", "for the step", "ratio")
     w = [max(len(r[i]) for r in rows + [head]) for i in range(len(head))]
     for r in [head] + rows:
@@ -241,6 +312,6 @@ def main(argv: list[str]) -> int:
 
 if __name__ == "__main__":
     if len(sys.argv) > 1 and sys.argv[1] == "--child":
-        _child(sys.argv[2], int(sys.argv[3]))
+        _child(sys.argv[2], sys.argv[3])
     else:
         raise SystemExit(main(sys.argv[1:]))

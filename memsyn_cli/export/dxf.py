@@ -38,10 +38,11 @@ def layer_name(layer: int, datatype: int) -> str:
 
 def _outlines(layout: Layout):
     """(DXF layer name, outline array) of every polygon, in layer then polygon order."""
+    memo: dict = {}  # a shape repeated over the mask is keyholed and split once (rings.outlines)
     for layer in layout.layers.values():
         lname = layer_name(layer.layer, layer.datatype)
         for p in layer.polygons:
-            for pts in outlines(p):
+            for pts in outlines(p, memo=memo):
                 yield lname, pts
 
 

@@ -73,6 +73,9 @@ class PolygonData:
 
     __hash__ = None  # type: ignore[assignment]
 
+    def __reduce__(self):  # pickle through the constructor (the slots are read-only)
+        return (PolygonData, (self.exterior, self.holes, self.tag))
+
     def __repr__(self) -> str:
         return f"PolygonData({len(self.exterior)} vertices, {len(self.holes)} holes, tag={self.tag!r})"
 
