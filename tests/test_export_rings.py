@@ -182,3 +182,12 @@ def test_keyhole_of_holes_touching_at_a_vertex():
     ring = rings.keyhole(ext, [a, b])
     assert abs(abs(rings._signed_area(ring)) - Polygon(ext, [a, b]).area) < 1e-9
     assert _xor_area(ring, ext, [a, b]) < 1e-9
+
+
+def test_polygon_data_pickles():
+    """PolygonData through pickle (worker processes): the same rings, read-only again."""
+    import pickle
+
+    p = PolygonData(np.array([(0, 0), (2, 0), (2, 2.5)]), [np.array([(1, 0.5), (1.5, 0.5), (1.5, 1)])], "link:a")
+    q = pickle.loads(pickle.dumps(p))
+    assert q == p and not q.exterior.flags.writeable

@@ -12,10 +12,11 @@ Vectorised: all holes of a polygon are bridged at once (the ray and triangle of 
 elimination, in numpy), every bridge and chord is tested exactly on the integer nanometre grid
 against the edges near it (a dense test when small, else boxes listed in rows), and the rings are
 walked into one outline by ranking a linked list (pointer jumping), with no Python loop per hole
-or vertex. A 10 x 10 array of the platform die and a 1 mm plate with 3600 release holes: 0.5 s,
-from 54 s for the one-hole-at-a-time shapely search (`keyhole_sequential`, kept as the fallback
-for a polygon where a bridge check fails).
+or vertex. A 10 x 10 array of the platform die and a 1 mm plate with 3600 release holes: 0.8 s,
+from 54 s (a loaded 2-core machine) for the one-hole-at-a-time shapely search
+(`keyhole_sequential`, kept as the fallback for a polygon where a bridge check fails).
 """
+
 from __future__ import annotations
 
 import gdstk
