@@ -692,24 +692,14 @@ def lyrdb(report: Report, top: str, source: str = "") -> str:
 
 def write_marked_gds(layers: dict, report: Report, layer_map: dict[str, tuple[int, int]], drc_layer: tuple[int, int],
                      top: str, path) -> None:
-    """A copy of the layout with the violations drawn on the DRC layer."""
-    import datetime
+    """A copy of the layout with the violations drawn on the DRC layer, written by the mask's own
+    GDS writer (export.gds: holes as exact keyholes, at most 4000 vertices a boundary)."""
+    from memsyn_cli.export import gds
+    from memsyn_cli.layout.model import LayerData, Layout, PolygonData
 
-    import gdstk
-
-    lib = gdstk.Library(name="MEMSYN", unit=1e-6, precision=1e-9)
-    cell = lib.new_cell(top)
-    for name, items in layers.items():
-        ld = layer_map.get(name)
-        if ld is None:
-            continue
-        for ext, holes, _ in items:
-            polys = [gdstk.Polygon(ext, layer=ld[0], datatype=ld[1])]
-            if holes:
-                polys = gdstk.boolean(polys, [gdstk.Polygon(h) for h in holes], "not", precision=1e-3,
-                                      layer=ld[0], datatype=ld[1])
-            for p in polys:
-                cell.add(p)
-    for m in marker_polygons(report):
-        cell.add(gdstk.Polygon(m, layer=drc_layer[0], datatype=drc_layer[1]))
-    lib.write_gds(str(path), max_points=8190, timestamp=datetime.datetime(2000, 1, 1))
+    out = {name: LayerData(layer=ld[0], datatype=ld[1],
+                           polygons=[PolygonData(ext, list(holes), tag) for ext, holes, tag in items if len(ext) >= 3])
+           for name, items in layers.items() if (ld := layer_map.get(name)) is not None}
+    marks = [PolygonData(m, [], "drc") for m in marker_polygons(report)]
+    out["drc" if "drc" not in out else "drc:markers"] = LayerData(layer=drc_layer[0], datatype=drc_layer[1], polygons=marks)
+    gds.write(Layout(layers=out), top, path)
