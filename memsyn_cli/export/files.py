@@ -376,16 +376,15 @@ def write_file(path: Path, data: bytes | str) -> Path:
 
 def gds_range_error(layout) -> InputError | None:
     """GDSII stores coordinates as 32-bit integers of the 1 nm database unit: a layout beyond
-    ±2147.48 mm would wrap around. Checked before any file is written."""
+    ±2147.48 mm would wrap around. Checked before any file is written (every ring of a layer in
+    one array)."""
     import numpy as np
 
     extent = 0.0
     for layer in layout.layers.values():
-        for p in layer.polygons:
-            for ring in (p.exterior, *p.holes):
-                r = np.asarray(ring, dtype=float)
-                if r.size:
-                    extent = max(extent, float(np.abs(r).max()))
+        rs = [r for p in layer.polygons for r in (p.exterior, *p.holes) if len(r)]
+        if rs:
+            extent = max(extent, float(np.abs(np.concatenate(rs)).max()))
     if extent > GDS_LIMIT_UM:
         return InputError(f"the drawn layout reaches {extent:.6g} µm from the origin, beyond GDSII's 32-bit coordinate "
                           f"range (±{GDS_LIMIT_UM:.7g} µm at the 1 nm grid); nothing written", "layout.scale")

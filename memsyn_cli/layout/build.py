@@ -20,6 +20,7 @@ import shapely.affinity
 from shapely.geometry import LineString, Polygon
 
 from memsyn_cli.checks import Check, check
+from memsyn_cli.export.files import GDS_LIMIT_UM  # GDSII coordinates: 32-bit integers of the 1 nm unit
 from memsyn_cli.hinges import geometry
 from memsyn_cli.hinges.model import Hinge
 from memsyn_cli.layout.model import LayerData, Layout, PolygonData
@@ -306,9 +307,6 @@ def _polys(p, tag: str) -> list[PolygonData]:
               for q in split(g)]
     return [PolygonData(exterior=_snap(q.exterior.coords), holes=[_snap(r.coords) for r in q.interiors], tag=tag)
             for q in (shapely.geometry.polygon.orient(g) for g in pieces)]
-
-
-GDS_LIMIT_UM = 2.1e6  # GDSII coordinates are 32-bit integers of the 1 nm database unit
 
 
 def validity(layout: Layout) -> Check:
