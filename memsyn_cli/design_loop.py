@@ -78,7 +78,7 @@ class Outcome:
     motion_note: str | None = None  # set when a position task is drawn at a scale other than 1
     validation: Any = None  # the validation of the drawn device, when there is one
     linkage: Any = None  # the compensated synthesis (KinematicsResult) the device is drawn from; None: the spec's
-    compensation: comp_.Compensation | None = None  # the last compensation run, when one ran
+    compensation: comp_.Compensation | None = None  # the compensation run of the candidate drawn, when one ran
 
     @property
     def prb(self) -> PrbLinkage | None:
@@ -104,6 +104,7 @@ class _Judged:
     figures: dict[str, float] = field(default_factory=dict)
     linkage: Any = None  # the compensated KinematicsResult drawn (None: the synthesis's linkage)
     hinge_checks: list[Check] = field(default_factory=list)  # the checks judged without polygons
+    compensation: comp_.Compensation | None = None  # the compensation run that drew this linkage, or tried to
 
     @property
     def passed(self) -> bool:
@@ -150,6 +151,7 @@ class _Candidates:
         self.hspec = hspec or spec.hinges
         self.linkage = linkage  # a compensated synthesis (KinematicsResult) whose prb this is, or None
         self.shift = shift  # its target shifts (rad, the free pairs), or None: the spec's targets
+        self.compensation: comp_.Compensation | None = None  # the record of the run that chose this linkage
         self._sizes: dict = {}
 
     def sizes(self, sweep: float, learnt: _Learnt | None = None):
@@ -168,13 +170,12 @@ class _Candidates:
         hs = self.hspec.model_copy(update={"sweep_deg": sweep})
         hc = substitute.checks(hinges, self.material, scaled, hs)
         return _Judged(s, sweep, hinges, hc, "hinges", figures=_hinge_figures(scaled, hinges), linkage=self.linkage,
-                       hinge_checks=hc)
+                       hinge_checks=hc, compensation=self.compensation)
 
     def draw(self, j: _Judged, tol: float) -> _Judged:
         d = build.draw(self.prb.scaled(j.scale), j.hinges, tol, self.process.trench_um, self.process.min_line_um,
                        self.process)
-        return _Judged(j.scale, j.sweep, j.hinges, j.hinge_checks + d.checks, "drawn", d, figures=j.figures,
-                       linkage=j.linkage, hinge_checks=j.hinge_checks)
+        return dataclasses.replace(j, checks=j.hinge_checks + d.checks, reached="drawn", drawn=d)
 
     def drawn(self, s: float, sweep: float, learnt: _Learnt) -> _Judged:
         """Cheap, then drawn with coarse arcs: as far as the candidate passes (what validation needs)."""
@@ -217,7 +218,6 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
     # device grows, so they err on the safe side); a widened clearance is one candidate's own
     learnt = _Learnt()
     note = ""  # what the last decision changed besides scale and sweep
-    run: comp_.Compensation | None = None  # the last compensation run's record
 
     def record(j: _Judged, stop: str, what: str | None = None) -> None:
         nonlocal prev, note
@@ -237,7 +237,7 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
         rounds[-1] = rounds[-1].model_copy(update={"stop": f"{rounds[-1].stop}; then {stop}"})
 
     def done(j: _Judged) -> Outcome:
-        return _finish(j, rounds, angles, lspec, ok=True, text=_chosen(j, lspec, angles), compensation=run)
+        return _finish(j, rounds, angles, lspec, ok=True, text=_chosen(j, lspec, angles))
 
     floor = 0.0  # the smallest scale the validated error asks for (angles only)
     seen: list[tuple[float, float]] = []  # (scale, the device's target error there), to learn how it falls
@@ -273,7 +273,7 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
                 if compensation is not None and _compensable(j):
                     # compliance-compensated synthesis: the device, not its linkage, through the spec's points
                     it = it or comp_.Broyden.start(compensation.problem)
-                    j, cur, val, run = _compensate(j, cur, val, it, compensation, learnt, record, spec, material)
+                    j, cur, val = _compensate(j, cur, val, it, compensation, learnt, record, spec, material)
                     compensated = True
                 elif j.passed:
                     record(j, "every check passes, the drawn device's validation too")
@@ -316,12 +316,12 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
             seen.append((s, missed))
             floor = needed_scale(seen, _target(best.validation)[1])
             note = f"scale raised: the validated error {missed:.3g}° asks for ≥ {floor:.3g}"
-    return _failed(prb, spec, material, cands, best, rounds, angles, run)
+    return _failed(prb, spec, material, cands, best, rounds, angles)
 
 
 def _validated(j: _Judged, v) -> _Judged:
-    return _Judged(j.scale, j.sweep, j.hinges, j.checks + list(v.checks), "validated", j.drawn, v,
-                   {**j.figures, **validation_figures(v)}, j.linkage, j.hinge_checks)
+    return dataclasses.replace(j, checks=j.checks + list(v.checks), reached="validated", validation=v,
+                               figures={**j.figures, **validation_figures(v)})
 
 
 def _compensable(j: _Judged) -> bool:
@@ -336,7 +336,8 @@ def _compensate(j: _Judged, cur: _Candidates, val, it: comp_.Broyden, comp: comp
     output targets by the device's error at the precision points (a secant-Newton step,
     memsyn_cli.kinematics.compensate), re-synthesise exactly (Freudenstein), re-place the hinges, redraw,
     re-validate; until the device meets its target, or the residual stops falling. Every validation is
-    one round. Returns the best candidate, the candidates and validation of its linkage, and the record."""
+    one round. Returns the best candidate (carrying the run's record), the candidates and validation of its
+    linkage (a compensated linkage's candidates carry the record too, for the candidates re-sized from it)."""
     p, s, sweep = comp.problem, j.scale, j.sweep
     x = np.zeros(len(p.free)) if cur.shift is None else cur.shift
     chosen = (j, cur, val)
@@ -344,7 +345,7 @@ def _compensate(j: _Judged, cur: _Candidates, val, it: comp_.Broyden, comp: comp
     r = _point_errors(p, cur, j)
     if r is None:
         record(j, "the device does not reach every precision configuration: nothing to compensate")
-        return j, cur, val, None
+        return j, cur, val
     it.x = x
     it.observe(x, r, _target(j.validation)[0])
     err, budget = _target(j.validation)
@@ -401,7 +402,10 @@ def _compensate(j: _Judged, cur: _Candidates, val, it: comp_.Broyden, comp: comp
                what)
     jbest, cbest, vbest = chosen
     it.x = np.zeros(len(p.free)) if cbest.shift is None else cbest.shift
-    return jbest, cbest, vbest, comp_.record(p, it, cbest.linkage, s, sweep, stop)
+    rec = comp_.record(p, it, cbest.linkage, s, sweep, stop)
+    if cbest.linkage is not None:
+        cbest.compensation = rec
+    return dataclasses.replace(jbest, compensation=rec), cbest, vbest
 
 
 def _point_errors(p, cands: _Candidates, j: _Judged):
@@ -491,15 +495,10 @@ def _chosen(j: _Judged, lspec, angles: bool) -> str:
     return f"scale {j.scale:g}, as the spec asks"
 
 
-def _finish(j: _Judged, rounds, angles, lspec, ok: bool, text: str, name: str = "scale",
-            compensation: comp_.Compensation | None = None) -> Outcome:
+def _finish(j: _Judged, rounds, angles, lspec, ok: bool, text: str, name: str = "scale") -> Outcome:
     checks = j.checks + [check(name, ok, text)]
-    if compensation is not None and compensation.applied and j.linkage is None:  # compensated elsewhere, not here
-        compensation = compensation.model_copy(update={
-            "applied": False, "stop": f"{compensation.stop}; the loop moved on to a candidate drawn from the "
-                                      "synthesis's own linkage"})
-    if compensation is not None:
-        c = compensation
+    c = j.compensation
+    if c is not None:
         checks.append(check("compensation", True,
                             (f"compliance-compensated synthesis: {c.iterations} iterations, the device's error at the "
                              f"precision points {c.residual_deg[0]:.3g}° → {min(c.residual_deg):.3g}°; output targets "
@@ -507,10 +506,10 @@ def _finish(j: _Judged, rounds, angles, lspec, ok: bool, text: str, name: str = 
                             if c.applied else f"compliance-compensated synthesis tried ({c.iterations} iterations, "
                             f"{c.stop}); the device drawn is the synthesis's own linkage"))
     return Outcome(j.scale, j.hinges, j.drawn if j.reached != "hinges" else None, checks, rounds,
-                   scales.motion_note(j.scale, angles), j.validation, j.linkage, compensation)
+                   scales.motion_note(j.scale, angles), j.validation, j.linkage, c)
 
 
-def _failed(prb, spec, material, cands, best: _Judged | None, rounds, angles, run=None) -> Outcome:
+def _failed(prb, spec, material, cands, best: _Judged | None, rounds, angles) -> Outcome:
     """Nothing passed: the best candidate, and a `scale` check that says what would make it fit."""
     lspec = spec.layout
     if best is None:  # every variant failed a scale-free check before any was judged
@@ -533,7 +532,7 @@ def _failed(prb, spec, material, cands, best: _Judged | None, rounds, angles, ru
             cands = _Candidates(best.linkage.prb, spec, material, linkage=best.linkage)
         best = cands.draw(best, lspec.arc_tolerance_um)  # the drawing shows the user what does not fit
     return _finish(best, rounds, angles, lspec, ok=False, text=text,
-                   name="design-loop" if best.validation is not None else "scale", compensation=run)
+                   name="design-loop" if best.validation is not None else "scale")
 
 
 def _remedies(prb, spec, material, cands, s: float, angles: bool, best: _Judged) -> str:

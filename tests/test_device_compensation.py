@@ -111,3 +111,32 @@ def test_without_compensation_the_same_device_misses():
     assert "validation-target" in failed and design.layout is None
     assert design.compensation is None
     assert design.validation.target_error_deg_max > BUDGET
+
+
+def test_the_record_is_the_drawn_candidates_when_none_passes(monkeypatch):
+    """A budget no candidate meets (1e-4°): the design reports its best candidate, and the compensation
+    record in it must be that candidate's own run (its scale, hinge sweep and link lengths), whichever the
+    loop ranks best. The ranking is forced to keep the first validated candidate, so later candidates
+    run compensation after it (a record taken from the last run would be another candidate's)."""
+    from memsyn_cli import design_loop
+    from memsyn_cli.kinematics import compensate
+    from memsyn_cli.pipeline import run
+    from memsyn_cli.spec.design import DesignSpec
+
+    monkeypatch.setattr(compensate, "MAX_ITERATIONS", 1)  # one compensated validation per candidate
+    monkeypatch.setattr(design_loop, "_worse", lambda a, b: False)
+    d = yaml.safe_load((ROOT / "specs" / "fourbar_function.yaml").read_text())
+    d["layout"] = {"scale": 1.25}
+    d["synthesis"]["max_structural_error_deg"] = 1e-4
+    design = run(DesignSpec.model_validate(d))
+    assert not all(ch.passed for ch in design.checks)
+    swept = [r.sweep_deg for r in design.design_loop if r.reached == "validated"]
+    c = design.compensation
+    drawn_sweep = abs(design.hinges[0].beam.sweep_deg)
+    assert len(set(swept)) >= 2 and swept[-1] != drawn_sweep  # candidates validated after the one reported
+    assert (c.scale, c.sweep_deg) == (design.scale, drawn_sweep)
+    drawn = {n: l.length_um for n, l in design.prb.links.items()}
+    if c.applied:
+        assert c.lengths_um == drawn
+    else:  # the synthesis's own linkage (the spec's comment: ground 1000, input 300, coupler 900, output 700 µm)
+        assert drawn == pytest.approx({"ground": 1000, "input": 300, "coupler": 900, "output": 700}, rel=1e-5)
