@@ -19,8 +19,7 @@ def _loop(name: str, validation: bool, **override):
     def go():
         import yaml
 
-        from memsyn_cli import design_loop, kinematics, scale
-        from memsyn_cli.kinematics import compensate
+        from memsyn_cli import kinematics, pipeline
         from memsyn_cli.mechanics.materials import resolve
         from memsyn_cli.spec.design import DesignSpec
         from memsyn_cli.topology import graph
@@ -36,20 +35,13 @@ def _loop(name: str, validation: bool, **override):
             node[last] = value
         spec = DesignSpec.model_validate(d)
         kin = kinematics.synthesize(graph.build(spec.mechanism), spec.mechanism, spec.synthesis)
-        mat = resolve(spec.material)
         runs = []
 
-        def validator(k):
-            report = {"method": k.method, **k.report}
+        def counted(*args):
+            runs.append(args[-1])
+            return validate(*args)
 
-            def device(s, hinges):
-                runs.append(s)
-                return validate(k.prb, hinges, mat, spec.process, report, spec, s)
-            return device
-
-        comp = compensate.compensator(spec, kin, validator) if validation else None
-        out = design_loop.design(kin.prb, spec, mat, angles=scale.angles_only(kin.method),
-                                 validate=validator(kin) if validation else None, compensation=comp)
+        out = pipeline.loop(spec, kin, resolve(spec.material), counted)
         return out, len(runs)
     return go
 

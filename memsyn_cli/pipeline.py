@@ -18,6 +18,27 @@ from memsyn_cli.spec.design import DesignSpec
 from memsyn_cli.topology import graph
 
 
+def loop(spec: DesignSpec, kin, material, device=None) -> design_loop.Outcome:
+    """The design loop of synthesis `kin`: with the spec's validation, each drawn device validated by
+    `device` (memsyn_cli.validation.validate unless given: a bench counts its calls) against the
+    synthesis it is drawn from (the spec's, or a compensated one)."""
+    validate = comp = None
+    if spec.validation.enabled:  # how the drawn device really moves (memsyn_cli.validation), inside the loop
+        from memsyn_cli.kinematics import compensate
+
+        if device is None:
+            from memsyn_cli.validation import validate as device
+
+        def validator(k):  # the validation of the device drawn from synthesis k
+            report = {"method": k.method, **k.report}
+            return lambda s, hinges: device(k.prb, hinges, material, spec.process, report, spec, s)
+
+        validate = validator(kin)
+        comp = compensate.compensator(spec, kin, validator)  # function generators: None for other methods
+    return design_loop.design(kin.prb, spec, material, angles=scale.angles_only(kin.method), validate=validate,
+                              compensation=comp)
+
+
 def run(spec: DesignSpec) -> Design:
     """topology -> kinematics -> the design loop (hinges, drawing, validation); every check collected, none printed."""
     topology = graph.build(spec.mechanism)
@@ -28,19 +49,7 @@ def run(spec: DesignSpec) -> Design:
                   kinematics={"method": kin.method, **kin.report}, prb=kin.prb)
     if kin.prb is not None:
         material = resolve(spec.material)
-        validate = comp = None
-        if spec.validation.enabled:  # how the drawn device really moves (memsyn_cli.validation), inside the loop
-            from memsyn_cli.kinematics import compensate
-            from memsyn_cli.validation import validate as device
-
-            def validator(k):  # the validation of the device drawn from synthesis k (the spec's, or compensated)
-                report = {"method": k.method, **k.report}
-                return lambda s, hinges: device(k.prb, hinges, material, spec.process, report, spec, s)
-
-            validate = validator(kin)
-            comp = compensate.compensator(spec, kin, validator)  # function generators: None for other methods
-        out = design_loop.design(kin.prb, spec, material, angles=scale.angles_only(kin.method), validate=validate,
-                                 compensation=comp)
+        out = loop(spec, kin, material)
         checks += out.checks
         prb = out.prb or kin.prb  # the linkage drawn: compensated synthesis changes it (design.json `compensation`)
         design.update(scale=out.scale, hinges=out.hinges, design_loop=out.rounds, validation=out.validation,
