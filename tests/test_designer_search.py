@@ -221,12 +221,17 @@ def test_coupler_arm_goes_around_the_output_link(monkeypatch):
     rigid arm to B runs over the output link during the motion; the bent arm keeps clear of it."""
     import yaml
 
+    from memsyn_cli import design_loop
     from memsyn_cli.kinematics import burmester_infinitesimal as bi
     from memsyn_cli.pipeline import run
 
+    # the coupler body does not fit at this B: the loop's search for what would make it fit (30-odd
+    # redrawings) is tested in test_device_positions; here only the arm's checks matter, judged on the drawing
+    monkeypatch.setattr(design_loop, "_remedies", lambda *a: "not searched in this test")
     spec = yaml.safe_load((ROOT / "specs" / "arc_generator.yaml").read_text())
     spec["name"] = "beyond-e"
     spec["synthesis"].update(crank_angle_deg=40, select={"near_um": [361, 341]})
+    spec["validation"] = {"enabled": False}
     d = run(DesignSpec.model_validate(spec))
     arm = d.kinematics["coupler_arm"]
     assert not arm["straight_clear"] and arm["waypoints_um"]

@@ -85,10 +85,11 @@ def perforate(body, keep_out, process, edge: float) -> tuple[Polygon, list[Polyg
     step = h / 3
     x0, y0, x1, y1 = room.bounds
     X, Y = np.meshgrid(np.arange(x0, x1 + step, step), np.arange(y0, y1 + step, step))
-    pts = np.c_[X.ravel(), Y.ravel()]
-    pts = pts[shapely.intersects(room, shapely.points(pts))]
+    shapely.prepare(room)  # (a prepared polygon answers each point in log time)
+    inside = shapely.intersects_xy(room, X.ravel(), Y.ravel())
+    pts = np.c_[X.ravel()[inside], Y.ravel()[inside]]
     # greedy, farthest from the body's edges first: centres at least h + edge apart (Chebyshev)
-    depth = shapely.distance(body.exterior, shapely.points(pts)) if len(pts) else np.zeros(0)
+    depth = _distance_to(body.exterior, pts)
     chosen: list[np.ndarray] = []
     sep = h + edge
     grid: dict[tuple[int, int], list[np.ndarray]] = {}
@@ -102,6 +103,18 @@ def perforate(body, keep_out, process, edge: float) -> tuple[Polygon, list[Polyg
     c = np.round(np.asarray(chosen), 3).reshape(-1, 2)
     hs = list(shapely.box(c[:, 0] - h / 2, c[:, 1] - h / 2, c[:, 0] + h / 2, c[:, 1] + h / 2))
     return (body.difference(shapely.union_all(hs)) if hs else body), hs
+
+
+def _distance_to(line, pts: np.ndarray) -> np.ndarray:
+    """Each point's distance to a line (its nearest segment, found in an STRtree of the segments)."""
+    if not len(pts):
+        return np.zeros(0)
+    xy = np.asarray(line.coords)
+    tree = shapely.STRtree(shapely.linestrings(np.stack([xy[:-1], xy[1:]], axis=1)))
+    (i, _), d = tree.query_nearest(shapely.points(pts), return_distance=True, all_matches=False)
+    out = np.empty(len(pts))
+    out[i] = d
+    return out
 
 
 def anchor_block(ground, others, process, trench: float, tol: float):
