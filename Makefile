@@ -25,9 +25,10 @@ demo: $(VENV)/.installed
 	$(BIN)/memsyn synth specs/platform_3dof.yaml -o $(OUT)/
 	@echo "outputs: $(OUT)/platform-3dof/ (design.json, mask.dxf, mask.gds, preview.png)"
 
-# pytest exits 5 when it collects no test: that is a failure of the suite, say so.
+# pytest exits 5 when it collects no test: that is a failure of the suite, say so. The test files
+# run on every core (pytest-xdist; a file's tests stay together, so its module fixtures are made once).
 test: $(VENV)/.installed-dev
-	@$(BIN)/python -m pytest; rc=$$?; \
+	@$(BIN)/python -m pytest -n auto --dist loadfile; rc=$$?; \
 	  if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; exit 1; fi; \
 	  [ $$rc -eq 0 ] || exit $$rc
 	$(BIN)/memsyn synth specs/*.yaml -o $(OUT)/specs -q

@@ -319,7 +319,7 @@ def run_dask(tasks: list[Task], scheduler: str, jobs: int) -> Iterator[Result]:
                                    dashboard_address=None)
             client = Client(cluster)
         else:
-            client = Client(scheduler, timeout=30)
+            client = Client(scheduler)  # waits Dask's distributed.comm.timeouts.connect (30 s unless configured)
     except (OSError, TimeoutError, ValueError) as exc:
         raise InputError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
     try:

@@ -10,6 +10,7 @@
 from __future__ import annotations
 
 from memsyn_cli import design_loop, kinematics, scale
+from memsyn_cli.checks import check
 from memsyn_cli.design import Design
 from memsyn_cli.layout import build as layout
 from memsyn_cli.layout import frame
@@ -58,10 +59,14 @@ def run(spec: DesignSpec) -> Design:
         if out.drawn is not None and out.passed:  # never draw overlapping shapes, nor a device that misses its budget
             design["layout"] = layout.to_layout(prb.scaled(out.scale), out.drawn, spec.layout)
             design["layout"] = frame.complete(design["layout"], spec, spec.name)  # etch, die, text, marks
-            checks.append(layout.validity(design["layout"]))
+            valid = layout.validity(design["layout"])
+            checks.append(valid)
             from memsyn_cli.layout import drc  # the mask as a fab's DRC sees it: merged per layer
 
-            checks += drc.checks(drc.check_layout(design["layout"], spec.process, spec.layout.arc_tolerance_um))
+            if valid.passed:  # (invalid polygons, or beyond GDSII's range: no mask to judge)
+                checks += drc.checks(drc.check_layout(design["layout"], spec.process, spec.layout.arc_tolerance_um))
+            else:
+                checks.append(check("drc", False, "not run: the layout is not valid (see layout-valid)"))
             if spec.process.etch == "soi":  # the HF release on the written polygons: released parts free, anchors kept
                 from memsyn_cli.layout import release
 

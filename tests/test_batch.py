@@ -138,9 +138,12 @@ def test_dask_local_cluster_is_byte_identical(jobs1, cli):
 
 def test_dask_unreachable_scheduler_is_an_error(tmp_path, cli):
     pytest.importorskip("distributed")
+    import dask
+
     (tmp_path / "g.yaml").write_text(GOOD)
-    code, _, err = cli("synth", tmp_path / "g.yaml", "-o", tmp_path / "o", "--formats", "json",
-                       "--scheduler", "tcp://127.0.0.1:9")
+    with dask.config.set({"distributed.comm.timeouts.connect": "2s"}):  # Dask's own setting (30 s by default)
+        code, _, err = cli("synth", tmp_path / "g.yaml", "-o", tmp_path / "o", "--formats", "json",
+                           "--scheduler", "tcp://127.0.0.1:9")
     assert code == 2 and "--scheduler" in err and err.count("\n") == 1, err
 
 

@@ -28,6 +28,10 @@ BAD = {
     "layer-map-incomplete": ("process: {etch: drie, depth_um: 50}",
                              "process: {etch: drie, depth_um: 50}\nlayout: {layers: {device: {layer: 1}}}",
                              "layout.layers", 9),
+    # chords 0.5 µm inside the arcs against a 3 µm minimum line (the root fillets would not fit the beams)
+    "arc-tolerance-coarse": ("process: {etch: drie, depth_um: 50}",
+                             "process: {etch: drie, depth_um: 50}\nlayout:\n  scale: 1\n  arc_tolerance_um: 0.5",
+                             "layout.arc_tolerance_um", 11),
     "below-min-trench": ("process: {etch: drie, depth_um: 50}", "process: {etch: drie, depth_um: 50}\nhinges: {gap_um: 2}",
                          "hinges.gap_um", 9),
 }

@@ -213,7 +213,7 @@ def test_worker_killed_mid_export_leaves_old_outputs(old_design, jobs, tmp_path)
 
 
 def test_gds_range_is_checked_before_writing(tmp_path, cli):
-    spec = spec_file(tmp_path, "t-big", "layout: {scale: 10000}\n")
+    spec = spec_file(tmp_path, "t-big", "layout: {scale: 10000, arc_tolerance_um: 0.3}\n")  # coarse arcs: quick
     code, _, err = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json,gds", "-j", "1")
     line = len(fourbar_spec("t-big").splitlines()) + 1
     assert code == 2 and f"{spec}:{line}: layout.scale:" in err and "32-bit" in err and re.search(r"reaches 1\.?0*\d*e\+07 µm", err), err

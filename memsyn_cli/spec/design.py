@@ -69,6 +69,9 @@ class LayoutSpec(Strict):
         return self
 
 
+ARC_TOLERANCE_PER_LINE = 10  # the arc tolerance is at most this fraction of the minimum line
+
+
 class DesignSpec(Strict):
     name: Name  # output folder name: letters, digits, . _ - only
     mechanism: Mechanism  # the PRB topology: fourbar, parallel-platform-3dof or chain
@@ -79,3 +82,12 @@ class DesignSpec(Strict):
     layout: LayoutSpec = LayoutSpec()  # scale, link width, arc tolerance and the layer map
     validation: ValidationSpec = ValidationSpec()  # kinetostatic validation of the drawn device
     sweep: SweepSpec | None = None  # variants over spec fields, each its own design (memsyn_cli/sweep.py, docs/ci.md)
+
+    @model_validator(mode="after")
+    def _arc_tolerance(self):
+        limit = self.process.min_line_um / ARC_TOLERANCE_PER_LINE
+        if self.layout.arc_tolerance_um > limit:
+            raise ValueError(f"layout.arc_tolerance_um: {self.layout.arc_tolerance_um:g} µm is coarser than "
+                             f"{limit:g} µm, a {ARC_TOLERANCE_PER_LINE}th of the minimum line (process.min_line_um): "
+                             "chords that far inside the arcs would eat the lines and trenches the mask must keep")
+        return self

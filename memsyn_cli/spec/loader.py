@@ -171,13 +171,19 @@ def validate(model: type[M], data: Any, lines: LineMap, file: str) -> M:
             if isinstance(err.get("input"), str) and _NOT_PLAIN.fullmatch(err["input"]):
                 msg += (f" ({err['input']!r} is not a plain decimal number: write numbers as 1000, 2.5 or 1e3; "
                         "YAML 1.1 would read 16:40 as 1000 and 017 as 15)")
-            # a check across fields names the key it is about first: "width_um: must be less than ..."
+            # a check across fields names the key it is about first: "width_um: must be less than ..." (or a
+            # dotted path below the model: "layout.arc_tolerance_um: ...")
             node = data
             for p in real:
                 node = node[p]
             head, _, rest = msg.partition(": ")
-            if rest and isinstance(node, dict) and head in node:
-                real.append(head)
+            keys = head.split(".")
+            for key in keys:
+                if not (rest and isinstance(node, dict) and key in node):
+                    break
+                node = node[key]
+            else:
+                real += keys
                 msg = rest
         raise InputError(msg, _dotted(tuple(real)), file, line_of(lines, tuple(real))) from None
 
