@@ -6,10 +6,15 @@ N = 1000 / 10k (and 100k with MEMSYN_BENCH_BIG=1: minutes, GBs of files):
 - layout model + OASIS      vs  gdstk write_oas
 - layout model + DXF        vs  ezdxf add_lwpolyline + saveas  (target: within 1.2x; memsyn streams)
 - export of the platform design with N polygons more: GDS + preview.png (target: within 10x raw GDS, < 1 GB)
-- a 10 x 10 array of the platform device (device, anchor, etch, text) to GDS, OASIS, DXF.
+- the large mask of issue 11: a 10 x 10 array of the platform die (device, anchor, etch, text, die)
+  and the 1 x 1 mm released SOI plate with its holes (bench/large_mask.py) to GDS, OASIS, DXF, against
+  raw gdstk / ezdxf writing the same final rings (already keyholed and split: the ratio is memsyn's
+  overhead; target GDS within 1.5x). The GDS peer twice: rings as (N, 2) arrays, and as complex
+  arrays as memsyn hands them to gdstk (gdstk reads those ~4x faster).
 
-`python bench/bench_export.py [N ...]` runs each step once in a fresh process (so each peak RSS is
-its own) and prints a table of times, peak RSS and ratios.
+`python bench/bench_export.py [N ...] [array]` runs each step once in a fresh process (so each peak
+RSS is its own) and prints a table of CPU times, peak RSS and ratios; MEMSYN_BENCH_DESIGN=FILE keeps
+the platform's design.json between runs.
 """
 
 from __future__ import annotations
