@@ -32,6 +32,9 @@ test: $(VENV)/.installed-dev
 	  if [ $$rc -eq 5 ]; then echo "pytest collected no tests"; exit 1; fi; \
 	  [ $$rc -eq 0 ] || exit $$rc
 	$(BIN)/memsyn synth specs/*.yaml -o $(OUT)/specs -q
+	@for d in $(OUT)/specs/*/; do [ -f "$$d/mask.gds" ] || continue; \
+	  out=$$($(BIN)/memsyn verify "$$d") || { echo "$$out"; exit 1; }; done; \
+	  echo "memsyn verify: every mask in $(OUT)/specs clean in memsyn's DRC and KLayout's, rule by rule"
 	$(BIN)/memsyn hinge specs/hinges/*.yaml -o $(OUT)/hinges > /dev/null
 
 $(VENV)/.installed-bench: pyproject.toml | $(BIN)/python
