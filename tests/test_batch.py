@@ -128,10 +128,11 @@ def test_jobs_2_is_byte_identical_to_jobs_1(jobs1, cli):
 
 
 def test_dask_local_cluster_is_byte_identical(jobs1, cli):
-    distributed = pytest.importorskip("distributed")
+    """`--scheduler local`: a LocalCluster of worker processes, so each task and its result (the files'
+    bytes) is pickled to and from another process, as on a real cluster."""
+    pytest.importorskip("distributed")
     d, ref = jobs1
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
-        code, _, err = cli("synth", d / "specs", "-o", d / "out-dask", "--scheduler", cluster.scheduler_address)
+    code, _, err = cli("synth", d / "specs", "-o", d / "out-dask", "--scheduler", "local", "-j", "2")
     assert code == 0, err
     assert _tree_bytes(d / "out-dask") == ref
 
