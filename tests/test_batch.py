@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from tests.common import fourbar_spec
+from tests.conftest import ROOT
 
 GOOD = fourbar_spec("t-good")
 FAILING = (fourbar_spec("t-fail").replace("ground_um: 1000", "ground_um: 100")
@@ -331,3 +332,30 @@ def test_help_from_the_cache_is_typers_help(tmp_path):
     narrow = run("--help", columns="60")
     assert narrow == run("--debug", "--help", columns="60") != typer_help
     assert len(list((tmp_path / "cache").iterdir())) == 2
+
+
+def test_a_change_to_memsyn_reruns_unchanged_specs(tmp_path, cli, monkeypatch):
+    """The skip hash holds memsyn's source fingerprint: (a) editing any module changes the fingerprint
+    (a copy of the package, one comment added to one module); (b) with another fingerprint an
+    unchanged spec is run again, not skipped."""
+    import shutil
+    import subprocess
+    import sys
+
+    from memsyn_cli import batch
+
+    pkg = tmp_path / "pkg"
+    shutil.copytree(ROOT / "memsyn_cli", pkg / "memsyn_cli", ignore=shutil.ignore_patterns("__pycache__"))
+    fp = lambda: subprocess.run([sys.executable, "-c", "from memsyn_cli.fingerprint import source_fingerprint as f; "  # noqa: E731
+                                 "print(f())"], cwd=pkg, capture_output=True, text=True, check=True).stdout
+    before = fp()
+    with open(pkg / "memsyn_cli" / "design_loop.py", "a") as f:
+        f.write("# an edit\n")
+    assert fp() != before
+
+    (tmp_path / "g.yaml").write_text(GOOD)
+    out, sj = tmp_path / "out", tmp_path / "s.json"
+    run = lambda: cli("synth", tmp_path / "g.yaml", "-o", out, "--formats", "json", "-j", "1", "-q", "--summary", sj)  # noqa: E731
+    assert run()[0] == 0 and run()[0] == 0 and json.loads(sj.read_text())["skipped"] == 1
+    monkeypatch.setattr(batch, "source_fingerprint", lambda: "another memsyn")
+    assert run()[0] == 0 and json.loads(sj.read_text())["skipped"] == 0
