@@ -231,9 +231,10 @@ for _n in SIZES:
              peer=lambda n=_n: raw_gds(n), peer_name="raw gdstk GDS", setup=lambda n=_n: (arrays(n), platform())),
     ]
 for _fmt, _name in (("gds", "GDS"), ("oas", "OASIS"), ("dxf", "DXF")):
+    _peer = None if _fmt == "dxf" and not os.environ.get("MEMSYN_BENCH_EZDXF") else (lambda f=_fmt: raw_array(f))
     CASES.append(Case(f"export: 10 x 10 platform dies + 1 mm plate to {_name}", lambda f=_fmt: memsyn_array(f),
-                      repeat=1, peer=lambda f=_fmt: raw_array(f), peer_name=f"raw {'ezdxf' if _fmt == 'dxf' else 'gdstk'}",
-                      target_s=None, setup=array_rings, note=_array_note))
+                      repeat=1, peer=_peer, peer_name=f"raw {'ezdxf' if _fmt == 'dxf' else 'gdstk'}",
+                      setup=array_rings, note=_array_note))  # raw ezdxf: 100 s here, with MEMSYN_BENCH_EZDXF=1
 
 
 # --- standalone: one fresh process per step, so each peak RSS is its own --------------------------
