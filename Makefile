@@ -38,7 +38,7 @@ test: $(VENV)/.installed-dev
 	$(BIN)/memsyn hinge specs/hinges/*.yaml -o $(OUT)/hinges > /dev/null
 
 $(VENV)/.installed-bench: pyproject.toml | $(BIN)/python
-	$(BIN)/python -m pip install --quiet -e '.[dev,bench]'
+	$(BIN)/python -m pip install --quiet -e '.[dev,verify,bench]'
 	touch $@ $(VENV)/.installed $(VENV)/.installed-dev
 
 bench: $(VENV)/.installed-bench

@@ -72,7 +72,7 @@ def validate(design: Design) -> Design:
 
     if design.prb is None or design.layout is None or not design.hinges:
         raise InputError("the design has no drawn device (no PRB linkage, hinges or layout) to validate", "layout")
-    spec = DesignSpec.model_validate(design.spec)
+    spec = design.design_spec()
     v = _validate(design.prb, design.hinges, resolve(spec.material), spec.process, design.kinematics, spec,
                   design.scale)
     checks = [c for c in design.checks if not c.name.startswith("validation-")] + v.checks

@@ -95,6 +95,23 @@ class Design(BaseModel):
     def passed(self) -> bool:
         return all(c.passed for c in self.checks)
 
+    def design_spec(self, source: str = ""):
+        """The spec it was made from, validated again: a design.json an older memsyn wrote may hold one
+        today's rules refuse (an InputError naming the field, not a traceback)."""
+        from pydantic import ValidationError
+
+        from memsyn_cli.errors import InputError
+        from memsyn_cli.spec.design import DesignSpec
+
+        try:
+            return DesignSpec.model_validate(self.spec)
+        except ValidationError as exc:
+            e = exc.errors(include_url=False)[0]
+            field, msg = ".".join(map(str, e["loc"])), e["msg"].removeprefix("Value error, ")
+            if not field and ": " in msg:  # a check across fields names its own field
+                field, msg = msg.split(": ", 1)
+            raise InputError(f"its spec is not valid: {msg}", "spec." + field if field else "spec", source) from None
+
     def to_json(self) -> str:
         return self.model_dump_json(indent=2)
 

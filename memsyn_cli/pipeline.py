@@ -63,12 +63,12 @@ def run(spec: DesignSpec) -> Design:
             checks.append(valid)
             from memsyn_cli.layout import drc  # the mask as a fab's DRC sees it: merged per layer
 
-            if valid.passed:  # (invalid polygons, or beyond GDSII's range: no mask to judge)
-                checks += drc.checks(drc.check_layout(design["layout"], spec.process, spec.layout.arc_tolerance_um))
-            else:
+            if not valid.passed:  # (invalid polygons, or beyond GDSII's range: no mask to judge)
                 checks.append(check("drc", False, "not run: the layout is not valid (see layout-valid)"))
-            if spec.process.etch == "soi":  # the HF release on the written polygons: released parts free, anchors kept
-                from memsyn_cli.layout import release
+            else:
+                checks += drc.checks(drc.check_layout(design["layout"], spec.process, spec.layout.arc_tolerance_um))
+                if spec.process.etch == "soi":  # the HF release on the written polygons: released parts free, anchors kept
+                    from memsyn_cli.layout import release
 
-                checks += release.written_checks(drc.layers_of_layout(design["layout"]), spec.process)
+                    checks += release.written_checks(drc.layers_of_layout(design["layout"]), spec.process)
     return Design(**design, checks=checks)

@@ -284,3 +284,17 @@ def test_violations_become_failed_design_checks_with_rule_value_and_place():
     assert set(by) == {f"drc-{r}" for r in drc.check(layers(box(0, 0, 100, 20)), RULES).checked}
     assert not by["drc-width"].passed and all(c.passed for n, c in by.items() if n != "drc-width")
     assert "width at (" in by["drc-width"].detail and "2.5µm (limit 3µm)" in by["drc-width"].detail
+
+
+def test_a_design_whose_spec_todays_rules_refuse_is_bad_input(arc_design, tmp_path, cli):
+    """A design.json an older memsyn wrote with an arc tolerance today's spec refuses (coarser than a
+    tenth of the minimum line): `drc` of it, and of the mask.gds beside it, is one error line naming
+    the field, exit 2 (was a ValidationError: exit 3)."""
+    spec = {**arc_design.spec, "layout": {**arc_design.spec["layout"], "arc_tolerance_um": 0.5}}
+    folder = tmp_path / "old"
+    folder.mkdir()
+    (folder / "design.json").write_text(arc_design.model_copy(update={"spec": spec}).to_json())
+    (folder / "mask.gds").write_bytes(b"")  # the design.json beside it is read first
+    for source in ("design.json", "mask.gds"):
+        code, _, err = cli("drc", folder / source)
+        assert code == 2 and err.count("\n") == 1 and "spec.layout.arc_tolerance_um" in err, err

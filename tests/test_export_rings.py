@@ -61,6 +61,8 @@ def test_keyhole_is_the_polygon_with_its_holes(seed):
     rng = np.random.default_rng(seed)
     ext, holes = _perforated(rng)
     assert len(holes) > 30
+    V = np.concatenate([ext, *holes])
+    assert rings._keyhole_index(V, rings._grid(V, V[0]), [len(r) for r in [ext, *holes]]) is not None  # all at once
     ring = rings.keyhole(ext, holes)
     assert len(ring) == len(ext) + sum(len(h) + 2 for h in holes)
     own = {tuple(v) for r in [ext, *holes] for v in r}
@@ -174,7 +176,8 @@ def test_memo_gives_each_copy_its_own_vertices():
 
 def test_keyhole_of_holes_touching_at_a_vertex():
     """Two holes that touch at one vertex (a valid polygon): the ray from the left hole's rightmost
-    vertex runs into the other hole; the keyhole is still the polygon with its holes."""
+    vertex runs into the other hole; the all-at-once bridges decline it and the one-hole-at-a-time
+    fallback gives the polygon with its holes."""
     ext = np.array([(0, 0), (20, 0), (20, 20), (0, 20)], float)
     a = np.array([(6, 8), (10, 10), (6, 12)], float)
     b = np.array([(10, 10), (12, 8), (14, 10), (12, 12)], float)
@@ -191,3 +194,16 @@ def test_polygon_data_pickles():
     p = PolygonData(np.array([(0, 0), (2, 0), (2, 2.5)]), [np.array([(1, 0.5), (1.5, 0.5), (1.5, 1)])], "link:a")
     q = pickle.loads(pickle.dumps(p))
     assert q == p and not q.exterior.flags.writeable
+
+
+def test_a_polygon_spanning_over_2_1_m_takes_the_exact_fallbacks():
+    """Beyond SPAN_NM the grid's cross products would overflow int64: the vectorised keyhole and the
+    chord search decline (shapely's keyhole, gdstk's fracture), and the result is still the polygon."""
+    L = 2.2e6  # µm: 2^31 nm is 2.147e6 µm
+    ext = np.array([(0, 0), (L, 0), (L, L), (0, L)], float)
+    hole = np.array([(1000, 1000), (1000, 2000), (2000, 2000), (2000, 1000)], float)
+    V = np.concatenate([ext, hole])
+    assert rings._keyhole_index(V, rings._grid(V, V[0]), [4, 4]) is None
+    ring = rings.keyhole(ext, [hole])
+    assert abs(abs(rings._signed_area(ring)) - Polygon(ext, [hole]).area) < 1e-3
+    assert len(drc.unkeyhole(ring)[1]) == 1

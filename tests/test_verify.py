@@ -164,3 +164,21 @@ def test_corner_pairs_are_the_acute_angle_rule_not_width():
     beam = kdb.Region(kdb.Box(0, 0, 100000, 2500))
     assert [verify._corner_pair(p) for p in beam.width_check(2989).each()] == [False]
     assert drc.MAX_VERTICES == 4000
+
+
+def test_a_pinch_is_found_by_both_engines(folder, tmp_path):
+    """Four pads whose union is one body with a hole that touches the outline at one point: the
+    silicon narrows to zero width there across a zero-width trench. No edge pair faces across a
+    point, so the check is its own (drc._pinches); KLayout's width and notch checks find it as two
+    edges ending at one point, which is not an acute corner (verify._corner_pair keeps it)."""
+    lib = gdstk.read_gds(str(folder / "mask.gds"))
+    (_, y0), (x, _) = lib.top_level()[0].bounding_box()
+    x, y = x + 500, y0 + 100
+    pads = [[(x + a, y + b), (x + c, y + b), (x + c, y + d), (x + a, y + d)]
+            for a, b, c, d in ((0, 0, 100, 100), (100, 100, 200, 200), (-100, 0, 0, 300), (-100, 200, 200, 300))]
+    dest = _seeded(folder, tmp_path / "pinch", pads)
+    by = {r.rule: r for r in verify.compare(dest)[0]}
+    at = (x + 99, y + 99, x + 101, y + 101)
+    for rule in ("width", "notch"):
+        assert _inside(by[rule].memsyn_at, at) and _inside(by[rule].klayout_at, at), rule
+    assert by["bodies"].memsyn == by["bodies"].klayout == 2  # the device and the pinched pads

@@ -59,7 +59,7 @@ def _context(source: Path, spec_path: Path | None):
         return spec.process.model_dump(), _lmap(spec), spec.layout.arc_tolerance_um, str(spec_path)
     beside = source.parent / "design.json"
     if beside.is_file():
-        spec = DesignSpec.model_validate(load(beside).spec)
+        spec = load(beside).design_spec(str(beside))
         return spec.process.model_dump(), _lmap(spec), spec.layout.arc_tolerance_um, str(beside)
     manifest = source.parent / "manifest.json"
     if manifest.is_file():
@@ -86,7 +86,6 @@ def inputs(source: Path, spec_path: Path | None = None, override: dict | None = 
     from memsyn_cli.design import load
     from memsyn_cli.errors import InputError
     from memsyn_cli.layout import drc
-    from memsyn_cli.spec.design import DesignSpec
     from memsyn_cli.spec.material import ProcessSpec
 
     if source.suffix.lower() == ".gds":
@@ -98,7 +97,7 @@ def inputs(source: Path, spec_path: Path | None = None, override: dict | None = 
         design = load(source)
         if design.layout is None:
             raise InputError("the design has no layout (its checks failed before the mask was drawn)", "layout", str(source))
-        spec = DesignSpec.model_validate(design.spec)
+        spec = design.design_spec(str(source))
         fields, lmap, tol, origin = spec.process.model_dump(), _lmap(spec), spec.layout.arc_tolerance_um, str(source)
         layers, tagged, top = drc.layers_of_layout(design.layout), drc.tagged_of_layout(design.layout), design.name
     if override:

@@ -33,7 +33,6 @@ def run(path: Path, out: Path | None) -> int:
     from memsyn_cli.errors import InputError, degenerate
     from memsyn_cli.export.files import folder_error, write_into
     from memsyn_cli.mechanics.materials import resolve
-    from memsyn_cli.spec.design import DesignSpec
     from memsyn_cli.validation import validate
 
     try:
@@ -41,12 +40,7 @@ def run(path: Path, out: Path | None) -> int:
         if design.prb is None or not design.hinges:  # a design that failed its budget keeps its hinges, not its mask
             raise InputError("the design has no drawn device (no PRB linkage or hinges) to validate",
                              "hinges", str(path))
-        try:
-            spec = DesignSpec.model_validate(design.spec)
-        except ValidationError as exc:
-            e = exc.errors(include_url=False)[0]
-            raise InputError(f"its spec is not valid: {e['msg']}",
-                             "spec." + ".".join(map(str, e["loc"])), str(path)) from None
+        spec = design.design_spec(str(path))
         try:
             v = validate(design.prb, design.hinges, resolve(spec.material), spec.process, design.kinematics, spec,
                          design.scale)

@@ -72,8 +72,8 @@ class Row:
 
     @property
     def where(self) -> list[tuple[float, float]]:
-        """The first distinct locations shown: KLayout's, or memsyn's for a memsyn-only rule."""
-        return list(dict.fromkeys(self.memsyn_at if self.klayout is None else self.klayout_at))[:SHOWN]
+        """The first distinct locations shown: KLayout's, or memsyn's where KLayout has none."""
+        return list(dict.fromkeys(self.klayout_at or self.memsyn_at))[:SHOWN]
 
     @property
     def agree(self) -> bool:
@@ -103,10 +103,11 @@ def _region(ly, layers, merged_semantics=True):
 
 
 def _corner_pair(ep) -> bool:
-    """An edge pair of two adjacent edges: they share the corner point (KLayout reports an acute corner
-    so, at distance 0); memsyn counts it under `acute-angle`."""
+    """An edge pair of two consecutive edges of one outline, one ending where the other starts (KLayout
+    reports an acute corner so, at distance 0); memsyn counts it under `acute-angle`. Two edges that
+    both end (or both start) at one point are not a corner but a pinch: a zero-width neck, kept."""
     a, b = ep.first, ep.second
-    return ep.distance() == 0 and bool({(a.p1.x, a.p1.y), (a.p2.x, a.p2.y)} & {(b.p1.x, b.p1.y), (b.p2.x, b.p2.y)})
+    return ep.distance() == 0 and (a.p2 == b.p1 or b.p2 == a.p1)
 
 
 def klayout_rules(gds: Path, lmap: dict[str, tuple[int, int]], rules, silicon=("device", "anchor"), warn: bool = True) -> dict:

@@ -34,9 +34,12 @@ def _signed_area(r: np.ndarray) -> float:
     return 0.5 * float(np.dot(x[:-1], y[1:]) - np.dot(x[1:], y[:-1]))
 
 
+SPAN_NM = 2**31  # a polygon spanning less (2.1 m): products of two grid differences, and sums of two, fit int64
+
+
 def _grid(r: np.ndarray, origin: np.ndarray) -> np.ndarray:
     """Vertices as int64 nanometres from `origin`: the predicates below are exact integer arithmetic
-    (products of differences stay below 2**63 for any polygon inside GDSII's ±2.1 m range)."""
+    for a polygon spanning less than SPAN_NM (the callers take their fallbacks beyond)."""
     return np.round((r - origin) * 10**GRID_DIGITS).astype(np.int64)
 
 
@@ -155,8 +158,10 @@ def keyhole(exterior: np.ndarray, holes) -> np.ndarray:
     rings = [np.asarray(exterior, float), *(np.asarray(h, float) for h in holes)]
     V = np.concatenate(rings)
     idx = _keyhole_index(V, _grid(V, V[0]), [len(r) for r in rings])
-    if idx is not None:
-        return V[idx]
+    return V[idx] if idx is not None else _sequential(exterior, holes)
+
+
+def _sequential(exterior, holes) -> np.ndarray:
     outer = exterior if _signed_area(exterior) > 0 else exterior[::-1]
     return keyhole_sequential(outer, [h if _signed_area(h) < 0 else h[::-1] for h in holes])
 
@@ -165,6 +170,8 @@ def _keyhole_index(V: np.ndarray, q: np.ndarray, lens) -> np.ndarray | None:
     """The keyhole ring of [exterior, holes...], concatenated in V (ring k has lens[k] vertices; q:
     V on the grid), as indices into V (the exterior walked counter-clockwise, the holes clockwise),
     or None where `_bridged` declines."""
+    if np.ptp(q) >= SPAN_NM:
+        return None
     lens = np.asarray(lens)
     start = np.r_[0, np.cumsum(lens)[:-1]]
     rid = np.repeat(np.arange(len(lens)), lens)
@@ -263,7 +270,6 @@ def _bridged(q, lens, start, rid, local) -> np.ndarray | None:
     hole = np.arange(nh)
     m_dup, t_dup = N + hole, N + nh + hole
     nextn = np.r_[nxt, t_dup, np.zeros(nh, np.int64)]
-    prv = start[rid] + (local - 1) % lens[rid]
     nextn[prv[M]] = m_dup  # a hole's walk closes at its second M, which returns to T
     g = rid[target] - 1  # the hole a bridge ends on (-1: the outline)
     at_entry = (g >= 0) & (target == M[np.maximum(g, 0)])
@@ -368,6 +374,8 @@ def _split(V: np.ndarray, q: np.ndarray, idx: np.ndarray, max_points: int) -> li
 
 def _chord(ring: np.ndarray, q: np.ndarray) -> tuple[int, int] | None:
     """(a, b), a < b: the chord `split` cuts along (q: the ring on the grid), or None."""
+    if np.ptp(q) >= SPAN_NM:
+        return None  # (gdstk.fracture cuts it)
     n = len(ring)
     ahead, behind = np.roll(q, -1, axis=0), np.roll(q, 1, axis=0)
     prv, nxt = (behind, ahead) if _signed_area(ring) > 0 else (ahead, behind)  # the material on the left
@@ -417,8 +425,8 @@ def outlines(p: PolygonData, max_points: int = MAX_POINTS, memo: dict | None = N
         if got is not None:
             return [np.take(V, i, axis=0) for i in got]
     idx = _keyhole_index(V, q, list(map(len, rings))) if p.holes else np.arange(len(V))
-    if idx is None:  # degenerate: one hole at a time, no indices to remember
-        return split(keyhole(p.exterior, p.holes), max_points)
+    if idx is None:  # degenerate (or over 2.1 m): one hole at a time, no indices to remember
+        return split(_sequential(p.exterior, p.holes), max_points)
     pieces = _split(V, q, idx, max_points)
     if memo is not None and all(i.dtype.kind == "i" for i in pieces):
         memo[key] = pieces

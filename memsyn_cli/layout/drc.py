@@ -358,6 +358,25 @@ def _acute(e: Edges):
     return [(float(angle[i]), float(a[i, 0]), float(a[i, 1]), bool(turn[i] > 0)) for i in k]
 
 
+def _pinches(e: Edges) -> list[tuple[float, float, bool]]:
+    """Points the outlines pass through twice (on the 1 nm grid): one ring touching itself or a hole
+    touching its shell, where a body narrows to zero width across a zero-width trench (True), or two
+    bodies touching at a corner (False). (GEOS's union makes such a point a vertex of every ring
+    through it.)"""
+    if not len(e.a):
+        return []
+    key = np.round(e.a / GRID_UM).astype(np.int64)
+    real = np.nonzero((key != np.round(e.b / GRID_UM).astype(np.int64)).any(axis=1))[0]  # a repeated vertex: validity's
+    _, first, inv, count = np.unique(key[real], axis=0, return_index=True, return_inverse=True, return_counts=True)
+    inv = inv.reshape(-1)
+    out = []
+    for g in np.nonzero(count > 1)[0]:
+        owners = e.owner[real[inv == g]]
+        x, y = e.a[real[first[g]]]
+        out.append((float(x), float(y), len(np.unique(owners)) < len(owners)))
+    return out
+
+
 def silicon_rules(bodies: list[Polygon], rules: Rules) -> list[Violation]:
     out: list[Violation] = []
     g = rules.min_trench_um - rules.grace_um
@@ -376,6 +395,12 @@ def silicon_rules(bodies: list[Polygon], rules: Rules) -> list[Violation]:
         ratio = rules.depth_um / np.maximum(dist[m], 1e-9)
         out += _cluster("aspect-ratio", ratio, rules.max_aspect, xy[m],
                         f"{rules.depth_um:g} µm deep: the etch clears {rules.max_aspect:g}:1", rules.min_trench_um)
+    for x, y, one in _pinches(e):  # no edge pair faces across a point: KLayout's checks find it, so must these
+        if one:
+            out += [Violation("width", 0.0, rules.min_line_um, x, y, "pinch: the silicon narrows to a point"),
+                    Violation("notch", 0.0, rules.min_trench_um, x, y, "pinch: the trench narrows to a point")]
+        else:
+            out.append(Violation("space", 0.0, rules.min_trench_um, x, y, "two bodies touch at a point"))
     for ang, x, y, convex in _acute(e):
         out.append(Violation("acute-angle", ang, 90.0, x, y, "silicon corner" if convex else "trench corner"))
     arr = np.asarray(bodies, dtype=object)
