@@ -367,13 +367,13 @@ def _pinches(e: Edges) -> list[tuple[float, float, bool]]:
         return []
     key = np.round(e.a / GRID_UM).astype(np.int64)
     real = np.nonzero((key != np.round(e.b / GRID_UM).astype(np.int64)).any(axis=1))[0]  # a repeated vertex: validity's
-    _, first, inv, count = np.unique(key[real], axis=0, return_index=True, return_inverse=True, return_counts=True)
-    inv = inv.reshape(-1)
+    o = real[np.lexsort((key[real, 1], key[real, 0]))]
+    twin = np.nonzero((key[o[1:]] == key[o[:-1]]).all(axis=1))[0]
     out = []
-    for g in np.nonzero(count > 1)[0]:
-        owners = e.owner[real[inv == g]]
-        x, y = e.a[real[first[g]]]
-        out.append((float(x), float(y), len(np.unique(owners)) < len(owners)))
+    for run in np.split(twin, np.nonzero(np.diff(twin) > 1)[0] + 1) if len(twin) else []:
+        at = o[np.r_[run, run[-1] + 1]]  # the vertices at one point
+        owners = e.owner[at]
+        out.append((float(e.a[at[0], 0]), float(e.a[at[0], 1]), len(np.unique(owners)) < len(owners)))
     return out
 
 
