@@ -298,3 +298,21 @@ def test_a_design_whose_spec_todays_rules_refuse_is_bad_input(arc_design, tmp_pa
     for source in ("design.json", "mask.gds"):
         code, _, err = cli("drc", folder / source)
         assert code == 2 and err.count("\n") == 1 and "spec.layout.arc_tolerance_um" in err, err
+
+
+def test_a_layout_that_is_not_valid_is_not_judged_by_the_drc():
+    """A device drawn beyond GDSII's coordinate range fails `layout-valid`; the DRC is not run on it
+    (a `drc` check says so; on a 10 m drawing it spent 44 s) and the design fails."""
+    import yaml
+
+    from memsyn_cli.pipeline import run
+    from memsyn_cli.spec.design import DesignSpec
+    from tests.common import fourbar_spec
+
+    raw = yaml.safe_load(fourbar_spec("t-huge"))
+    raw["layout"] = {"scale": 10000, "arc_tolerance_um": 0.3}
+    d = run(DesignSpec.model_validate(raw))
+    by = {c.name: c for c in d.checks}
+    assert not by["layout-valid"].passed and "beyond GDSII" in by["layout-valid"].detail
+    assert not by["drc"].passed and "not run" in by["drc"].detail
+    assert not any(n.startswith("drc-") for n in by) and not d.passed
