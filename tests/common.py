@@ -26,3 +26,22 @@ def continuum_at(m, drawn, hinges, mat, depth_um: float, state, theta: float):
     fb = ct.fourbar_from(drawn, hinges, mat.E_MPa, mat.nu, depth_um, across=2)
     fb.guess_from(m, state)
     return fb.solve(theta)
+
+
+def klayout_width_space(gds, layers, min_line: float, min_trench: float, grace: float) -> dict:
+    """KLayout's width and space (notch included) on the merged silicon with its default options, and the
+    body count: the check a new user tries first (issue 11). `memsyn verify` runs every rule."""
+    import klayout.db as kdb
+
+    ly = kdb.Layout()
+    ly.read(str(gds))
+    region = kdb.Region()
+    for top in ly.top_cells():
+        for l, d in layers:
+            region += kdb.Region(top.begin_shapes_rec(ly.layer(l, d)))
+    region = region.merged()
+    dbu = ly.dbu
+    where = lambda ep: (ep.bbox().center().x * dbu, ep.bbox().center().y * dbu)  # noqa: E731
+    w = region.width_check(int(round((min_line - grace) / dbu)))
+    s = region.space_check(int(round((min_trench - grace) / dbu)))
+    return {"bodies": region.count(), "width": [where(e) for e in w.each()], "space": [where(e) for e in s.each()]}

@@ -207,3 +207,15 @@ def test_a_polygon_spanning_over_2_1_m_takes_the_exact_fallbacks():
     ring = rings.keyhole(ext, [hole])
     assert abs(abs(rings._signed_area(ring)) - Polygon(ext, [hole]).area) < 1e-3
     assert len(drc.unkeyhole(ring)[1]) == 1
+
+
+@pytest.mark.parametrize("offset", [0.0, 5e4, 3e5, 2e6])
+def test_a_keyhole_far_from_the_origin_reads_back_as_its_holes(offset):
+    """A perforated plate keyholed for GDS and placed anywhere on a wafer (up to 2 m out) is read back
+    by the DRC's reader as its exterior and every hole (the area check about the first vertex: raw
+    coordinates lost 16 µm² at 1e6 µm, and the holes with it)."""
+    ext, holes = _perforated(np.random.default_rng(3))
+    ext, holes = ext + offset, [h + offset for h in holes]
+    e, hs = drc.unkeyhole(rings.keyhole(ext, holes))
+    assert len(hs) == len(holes)
+    assert Polygon(e, hs).symmetric_difference(Polygon(ext, holes)).area < 1e-6

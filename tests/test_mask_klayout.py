@@ -9,6 +9,7 @@ from memsyn_cli.export.files import write_design_folder
 from memsyn_cli.pipeline import run
 from memsyn_cli.spec.design import DesignSpec
 from memsyn_cli.spec.loader import load
+from tests.common import klayout_width_space
 
 
 @pytest.mark.parametrize("spec", ["specs/function_log10.yaml", "specs/fourbar_function.yaml"])  # RIE, DRIE
@@ -22,7 +23,7 @@ def test_klayout_finds_the_mask_clean(spec, tmp_path):
     assert d.passed, [c for c in d.checks if not c.passed]
     folder = write_design_folder(d, tmp_path, ["json", "gds"])
     rules = drc.rules_for(s.process, s.layout.arc_tolerance_um)
-    kl = verify.klayout_check(folder / "mask.gds", [(1, 0), (2, 0)], rules.min_line_um, rules.min_trench_um, rules.grace_um)
+    kl = klayout_width_space(folder / "mask.gds", [(1, 0), (2, 0)], rules.min_line_um, rules.min_trench_um, rules.grace_um)
     assert kl == {"bodies": 1, "width": [], "space": []}
     assert verify.run(folder) == 0
 

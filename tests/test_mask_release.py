@@ -108,12 +108,15 @@ def test_soi_variant_of_an_example_releases_and_passes_the_drc(tmp_path):
     report = drc.check(back, drc.rules_for(spec.process, spec.layout.arc_tolerance_um))
     assert report.passed, report.violations[:5]
     assert all(c.passed for c in release.written_checks(back, spec.process))
-    try:  # and KLayout's width/space on the merged silicon, where the verify extra is installed
-        from memsyn_cli.commands import verify
+    try:  # and KLayout's width/space on the merged silicon, and every rule of verify, with the verify extra
+        import klayout.db  # noqa: F401
 
-        rules = drc.rules_for(spec.process, spec.layout.arc_tolerance_um)
-        kl = verify.klayout_check(folder / "mask.gds", [lmap["device"], lmap["anchor"]], rules.min_line_um,
-                                  rules.min_trench_um, rules.grace_um)
-        assert kl == {"bodies": 1, "width": [], "space": []}
+        from memsyn_cli.commands import verify
+        from tests.common import klayout_width_space
     except ImportError:
-        pass
+        return
+    rules = drc.rules_for(spec.process, spec.layout.arc_tolerance_um)
+    kl = klayout_width_space(folder / "mask.gds", [lmap["device"], lmap["anchor"]], rules.min_line_um,
+                             rules.min_trench_um, rules.grace_um)
+    assert kl == {"bodies": 1, "width": [], "space": []}
+    assert verify.run(folder) == 0

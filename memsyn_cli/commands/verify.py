@@ -157,21 +157,6 @@ def klayout_rules(gds: Path, lmap: dict[str, tuple[int, int]], rules, silicon=("
     return out
 
 
-def klayout_check(gds: Path, layers: list[tuple[int, int]], min_line: float, min_trench: float, grace: float) -> dict:
-    """KLayout's width and space (notch included) on the merged silicon with its default options, and the
-    body count: the check a new user tries first (issue 11), kept for the tests of the mask geometry."""
-    import klayout.db as kdb
-
-    ly = kdb.Layout()
-    ly.read(str(gds))
-    region = _region(ly, layers).merged()
-    dbu = ly.dbu
-    where = lambda ep: (ep.bbox().center().x * dbu, ep.bbox().center().y * dbu)  # noqa: E731
-    w = region.width_check(int(round((min_line - grace) / dbu)))
-    s = region.space_check(int(round((min_trench - grace) / dbu)))
-    return {"bodies": region.count(), "width": [where(e) for e in w.each()], "space": [where(e) for e in s.each()]}
-
-
 # ---------------------------------------------------------------- the comparison
 
 def compare(folder: Path, warn: bool = True) -> tuple[list[Row], object]:

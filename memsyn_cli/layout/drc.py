@@ -609,10 +609,10 @@ def unkeyhole(points: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
     pts = np.asarray(points, float)
     q = np.round(pts / GRID_UM).astype(np.int64)
     nxt = np.roll(q, -1, axis=0)
-    fwd = {(*a, *b) for a, b in zip(map(tuple, q), map(tuple, nxt))}
-    if not any((*b, *a) in fwd for a, b in zip(map(tuple, q), map(tuple, nxt))):
+    row = lambda a: np.ascontiguousarray(a).view(np.dtype((np.void, a.dtype.itemsize * 4))).ravel()  # noqa: E731
+    if not np.isin(row(np.c_[nxt, q]), row(np.c_[q, nxt])).any():  # no edge run back over: no bridge
         return pts, []
-    x, y = pts[:, 0], pts[:, 1]
+    x, y = pts[:, 0] - pts[0, 0], pts[:, 1] - pts[0, 1]  # about the first vertex: exact far from the origin
     area = abs(0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y)))
     g = shapely.make_valid(Polygon(pts), method="structure", keep_collapsed=False)
     if not isinstance(g, Polygon) or not g.interiors or not g.is_valid or abs(g.area - area) > 1e-9 * max(area, 1.0):
