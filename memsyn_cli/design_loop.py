@@ -30,6 +30,7 @@ where no drawn device meets its budget, a failed `design-loop` check names what 
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Any, Callable, Literal
@@ -277,6 +278,8 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
                     compensated = True
                 elif j.passed:
                     record(j, "every check passes, the drawn device's validation too")
+                # how this round's decision is recorded: the compensation recorded the round already
+                end = then if compensated else functools.partial(record, j)
                 if j.passed:  # the layout that would be written: drawn at the spec's arc tolerance
                     j = cur.final(j, lspec.arc_tolerance_um)
                     then("drawn at the spec's arc tolerance: stop" if j.passed else
@@ -296,19 +299,19 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
                     # whose joint moves more under the same forces; widening again would chase it
                     stop = (f"widening the clearance did not open the gap ({widened_at:.2f} → {gap:.2f} µm): "
                             "the loop moves to the next candidate")
-                    then(stop) if compensated else record(j, stop)
+                    end(stop)
                     break
                 if new.gap != learnt.gap:
                     widened_at = gap
                 if new != learnt and attempt < MAX_RESIZE:
                     stop = f"the drawn device misses its budget; its hinges re-sized from its validation: {what}"
-                    then(stop) if compensated else record(j, stop)
+                    end(stop)
                     learnt, note = new, what
                     if it is not None:
                         it.forget()  # re-sized hinges: another compliance, no secant pair across
                     continue
                 stop = "the drawn device misses its budget: the loop moves to the next candidate"
-                then(stop) if compensated else record(j, stop)
+                end(stop)
                 break
         if not sweeps:
             break

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from memsyn_cli import design_loop, kinematics, scale
 from memsyn_cli.checks import check
+from memsyn_cli.kinematics import compensate
 from memsyn_cli.design import Design
 from memsyn_cli.layout import build as layout
 from memsyn_cli.layout import frame
@@ -25,8 +26,6 @@ def loop(spec: DesignSpec, kin, material, device=None) -> design_loop.Outcome:
     synthesis it is drawn from (the spec's, or a compensated one)."""
     validate = comp = None
     if spec.validation.enabled:  # how the drawn device really moves (memsyn_cli.validation), inside the loop
-        from memsyn_cli.kinematics import compensate
-
         if device is None:
             from memsyn_cli.validation import validate as device
 
