@@ -10,20 +10,10 @@ from memsyn_cli.layout.layers import DEFAULT_LAYERS, REQUIRED_LAYERS
 from memsyn_cli.spec.base import Name, Positive, Strict
 from memsyn_cli.spec.material import MaterialSpec, ProcessSpec
 from memsyn_cli.spec.mechanism import Mechanism
+from memsyn_cli.spec.hinge_design import HingeDesignSpec
 from memsyn_cli.spec.methods import Synthesis
 from memsyn_cli.spec.validation import ValidationSpec
 from memsyn_cli.spec.sweep import SweepSpec
-
-
-class HingeDesignSpec(Strict):
-    """How each revolute joint becomes a curved-beam flexural hinge (all optional: sized automatically)."""
-
-    sweep_deg: Positive = Field(180.0, ge=10.0, le=300.0)  # sweep of the circular-arc beam
-    width_um: Positive | None = Field(None, le=1e4)  # beam width; default: process min line
-    radius_um: Positive | None = Field(None, le=1e5)  # beam radius; default: the smallest that fits the features
-    gap_um: Positive | None = Field(None, le=1e4)  # clearance of the conjugate profiles; default: process min trench
-    range_margin: Positive = Field(1.25, ge=1.0, le=10.0)  # required range = margin x the largest rotation the motion asks
-    max_drift_fraction: Positive = 0.05  # allowed drift of the finite-rotation pole, as a fraction of the shorter link
 
 
 class LayerSpec(Strict):
@@ -69,6 +59,18 @@ class LayoutSpec(Strict):
         return self
 
 
+class DesignSearchSpec(Strict):
+    """What the design search optimises, and the ceilings the device must keep (docs/design-loop.md).
+
+    The search ranks the candidates the synthesis leaves free (start angles, branches, pivots, cognates,
+    hinge variants) on the drawn, validated device; a larger drawing is its last lever."""
+
+    objective: Literal["area", "torque", "margin"] = "area"  # area: the smallest die (bounding box of the silicon)
+    max_die_um: tuple[Positive, Positive] | None = None  # optional ceiling on the drawn silicon's bounding box [x, y]
+    max_input_torque_uNum: Positive | None = None  # optional ceiling on the validated input torque
+    max_input_force_uN: Positive | None = None  # optional ceiling on the validated input force (force actuation)
+
+
 ARC_TOLERANCE_PER_LINE = 10  # the arc tolerance is at most this fraction of the minimum line
 
 
@@ -81,6 +83,7 @@ class DesignSpec(Strict):
     hinges: HingeDesignSpec = HingeDesignSpec()  # how joints become curved-beam hinges (all optional)
     layout: LayoutSpec = LayoutSpec()  # scale, link width, arc tolerance and the layer map
     validation: ValidationSpec = ValidationSpec()  # kinetostatic validation of the drawn device
+    design: DesignSearchSpec = DesignSearchSpec()  # the design search's objective and ceilings
     sweep: SweepSpec | None = None  # variants over spec fields, each its own design (memsyn_cli/sweep.py, docs/ci.md)
 
     @model_validator(mode="after")
