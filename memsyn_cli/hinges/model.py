@@ -2,6 +2,10 @@
 
 from __future__ import annotations
 
+from typing import Literal
+
+from pydantic import Field
+
 from memsyn_cli.spec.base import Point, Strict
 
 
@@ -20,7 +24,9 @@ class Hinge(Strict):
     beam_link: tuple[str, str]  # the link at the beam's start end (start_deg), and at its other end
     pin_link: str  # carries the convex conjugate profile
     socket_link: str  # carries the concave conjugate profile
-    beam: ArcBeam
+    beam: ArcBeam  # the (first) curved beam
+    type: Literal["arc", "multi-beam"] = "arc"  # arc: one curved beam; multi-beam: `beam` and `extra_beams` in parallel
+    extra_beams: list[ArcBeam] = Field(default_factory=list)  # a multi-beam hinge's other beams, same two links
     joint_xy_um: Point
     pin_radius_um: float
     socket_thickness_um: float
@@ -38,3 +44,8 @@ class Hinge(Strict):
     peak_stress_MPa_at_required: float
     drift_um: float  # |exact finite-rotation pole at the required range - elastic centre| (seed §2.1)
     pole_um: Point  # that pole
+
+    @property
+    def beams(self) -> list[ArcBeam]:
+        """Every beam of the hinge (each joins beam_link[0] at its start to beam_link[1] at its end)."""
+        return [self.beam, *self.extra_beams]

@@ -31,6 +31,7 @@ from memsyn_cli.mechanics.report import joint_mechanics
 from memsyn_cli.prb import PrbLinkage
 
 CENTRE_TOL_UM = 0.1
+HINGE_TYPES = ("arc",)  # the hinge types this module can size, place and draw (spec hinges.type; the loop tries each)
 MIN_JOINT_ANGLE_DEG = 5.0  # links folded closer than this lie on each other: no hinge can be drawn between them
 
 

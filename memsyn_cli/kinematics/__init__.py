@@ -4,6 +4,10 @@ A method module defines
     MECHANISMS: tuple[str, ...]            mechanism kinds it can synthesise
     synthesize(topology, mechanism, synthesis) -> KinematicsResult
 and optionally
+    candidates(topology, mechanism, synthesis) -> list[KinematicsResult]
+                                           every linkage the spec's free choices allow, ranked best first
+                                           by cheap linkage measures (the design search draws and
+                                           validates the best few); default [synthesize(...)]
     FIGURES: dict[str, str]                output file name -> "module:function(design, path)"
     TASK: str                              "angles" when a drawn scale keeps the task (default "positions")
 Adding a method adds a module and a line in METHODS; the pipeline never changes.
@@ -61,3 +65,20 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
 
     degeneracy.check(result, synthesis)  # singular data "solve" too: refuse absurd linkages as bad input
     return result
+
+
+def candidates(topology, mechanism, synthesis) -> list[KinematicsResult]:
+    """Every linkage the spec leaves free, ranked best first by cheap linkage measures (the design
+    search, memsyn_cli.design_loop, draws and validates the best few). A method without a
+    `candidates` function offers its one synthesis. Each candidate's report may carry `candidate`:
+    {"rank", "freedoms": {...}, "measures": {...}} (what was chosen freely, and how it ranked)."""
+    first = synthesize(topology, mechanism, synthesis)
+    module = method_module(synthesis.method)
+    if not hasattr(module, "candidates") or first.prb is None:
+        return [first]
+    from memsyn_cli.kinematics import degeneracy
+
+    out = module.candidates(topology, mechanism, synthesis)
+    for c in out:
+        degeneracy.check(c, synthesis)
+    return out or [first]

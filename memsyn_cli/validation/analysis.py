@@ -85,12 +85,11 @@ def build(prb: PrbLinkage, hinges: list[Hinge], material, depth_um: float, vspec
     beams = []
     for h in hinges:
         if meshes and h.joint in meshes:
-            m = meshes[h.joint]
+            ms = [meshes[h.joint]]
         else:
-            b = beammod.arc(h.beam.center_um, h.beam.radius_um, h.beam.start_deg, h.beam.sweep_deg,
-                            h.beam.width_um, depth_um, material)
-            m = cr.mesh(b, vspec.elements_per_beam)
-        beams.append(fr.BeamLink(h.joint, m, idx(h.beam_link[0]), idx(h.beam_link[1])))
+            ms = [cr.mesh(beammod.arc(b.center_um, b.radius_um, b.start_deg, b.sweep_deg, b.width_um, depth_um,
+                                      material), vspec.elements_per_beam) for b in h.beams]
+        beams += [fr.BeamLink(h.joint, m, idx(h.beam_link[0]), idx(h.beam_link[1])) for m in ms]
     rotd = [fr.joint_rotation(j, idx(prb.joints[j].links[0]), idx(prb.joints[j].links[1])) for j in r.inputs]
     if vspec.actuation == "force":
         f = vspec.force
@@ -387,8 +386,8 @@ def measure(m: Model, samples: list[Sample], ok: bool, spec, kinematics: dict, r
     # hinges: rotation, strain, drift, gaps
     strains = np.array([_strain(m, s.state) for s in samples])  # (steps, E)
     hv, gaps_all = [], {}
-    for k, h in enumerate(m.hinges):
-        sl = m.device.slices[k]
+    for h in m.hinges:
+        ks = [k for k, bl in enumerate(m.device.beams) if bl.joint == h.joint]  # a multi-beam hinge has several
         a, b = m.index.get(h.beam_link[0], fr.GROUND), m.index.get(h.beam_link[1], fr.GROUND)
         J = np.asarray(h.joint_xy_um)
         rel = [_relative(m, s.state.q, a, b, J) for s in samples]
@@ -404,7 +403,9 @@ def measure(m: Model, samples: list[Sample], ok: bool, spec, kinematics: dict, r
                         for s in samples])
         gap = (h.pin_radius_um + h.gap_um) - h.pin_radius_um - sep
         gaps_all[h.joint] = gap
-        es = strains[:, sl]
+        peak = [float(strains[:, m.device.slices[k]].max()) for k in ks]
+        k = ks[int(np.argmax(peak))]  # the beam that strains most: its strain along the beam is reported
+        es = strains[:, m.device.slices[k]]
         i_pk = int(np.argmax(es.max(1)))
         mesh = m.device.beams[k].mesh
         seg = np.hypot(*np.diff(mesh.X, axis=0).T)

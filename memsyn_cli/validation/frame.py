@@ -30,6 +30,8 @@ from memsyn_cli.mechanics import corotational as cr
 GROUND = -1
 
 
+MAX_CONDITION = 1e12  # a constraint Jacobian worse conditioned than this: the drivers do not determine the linkage
+
 def rot(t: float) -> np.ndarray:
     c, s = math.cos(t), math.sin(t)
     return np.array([[c, -s], [s, c]])
@@ -180,7 +182,7 @@ class Kinematics:
             if np.max(np.abs(dq[0::3])) <= tol * scale and np.max(np.abs(dq[1::3])) <= tol * scale \
                     and np.max(np.abs(dq[2::3])) <= tol:
                 r, J = self._phi(q, drivers, np.asarray(u, float))
-                if np.linalg.cond(J) > 1e12:
+                if not np.linalg.cond(J) <= MAX_CONDITION:
                     return None  # a dead point: the drivers no longer determine the linkage
                 return q
         return None
@@ -188,6 +190,9 @@ class Kinematics:
     def jacobian(self, q, drivers: list[Constraint]) -> np.ndarray:
         """dq/du (nq, n_drivers), exact: Φ_q dq/du = [0; I]."""
         _, J = self._phi(q, drivers, np.zeros(len(drivers)))
+        if not np.linalg.cond(J) <= MAX_CONDITION:  # NaN too: whether LAPACK raises on an exactly singular
+            # matrix is decided by rounding (processor, BLAS build); the condition number is not
+            raise np.linalg.LinAlgError("the drivers do not determine the linkage here")
         rhs = np.zeros((len(J), len(drivers)))
         rhs[len(self.pins):] = np.eye(len(drivers))
         return np.linalg.solve(J, rhs)
