@@ -621,8 +621,12 @@ def _run_tasks(kind: str, tasks: list[Task], results: list[Result], sweep_of: di
         mine = sorted((r for r in results if r.sweep == name), key=lambda r: r.index)
         rec, writers = sweeps.report(sw, mine)
         sweep_records.append(rec)
-        relabel, verdict = sweeps.verdict(sw, rec, mine)
-        results = [relabel.get(r.index, r) if r.sweep == name else r for r in results] + ([verdict] if verdict else [])
+        relabel, failure = sweeps.verdict(sw, rec, mine)
+        results = [relabel.get(r.index, r) if r.sweep == name else r for r in results]
+        if failure:  # the sweep's own result, after its last variant
+            results.append(Result(index=max((r.index for r in mine), default=0), name=name, file=sw.file,
+                                  group=str(Path(sw.file).parent), status="failed", code=1, message=failure,
+                                  failed_checks=[failure], sweep=name))
         if out is not None:
             try:
                 write_folder(out, name, writers, {"sweep": True}, lock=False)

@@ -83,7 +83,7 @@ def export(design: Path = typer.Argument(..., help="A design.json written by `me
 def schema(kind: str = typer.Argument("design", help="design (the `synth` spec) or hinge (the `hinge` spec).")):
     """Print the JSON Schema of a spec."""
     from memsyn_cli.commands.schema import SCHEMAS
-    from memsyn_cli.entry import schema_text
+    from memsyn_cli.cache import schema_text
 
     if kind not in SCHEMAS:
         typer.echo(f"error: unknown schema {kind!r}; choose one of {', '.join(SCHEMAS)}", err=True)

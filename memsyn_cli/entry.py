@@ -2,8 +2,7 @@
 
 `--version` needs nothing; `schema` and the top-level `--help` are pure functions of memsyn's own
 code (and, for the help, of the program name and the terminal width click wraps it to), so their
-text is cached under ``$MEMSYN_CACHE_DIR`` (default ``$XDG_CACHE_HOME/memsyn`` or
-``~/.cache/memsyn``), keyed by the hash of memsyn's source: any change to memsyn, a description
+text is cached (memsyn_cli.cache), keyed by the hash of memsyn's source: any change to memsyn, a description
 included, makes a new entry. The first call after a change writes it, as typer produced it.
 Everything else goes to the typer app (memsyn_cli.cli), itself light (no rich formatter, heavy
 modules imported inside commands).
@@ -13,44 +12,8 @@ from __future__ import annotations
 
 import os
 import sys
-from pathlib import Path
 
-
-def _cache_dir() -> Path:
-    if os.environ.get("MEMSYN_CACHE_DIR"):
-        return Path(os.environ["MEMSYN_CACHE_DIR"])
-    return Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "memsyn"
-
-
-def schema_text(kind: str) -> str:
-    """`memsyn schema KIND`'s output, from the cache when memsyn's code is unchanged."""
-
-    def make() -> str:
-        import json
-
-        from memsyn_cli.commands.schema import schema_for
-
-        return json.dumps(schema_for(kind), indent=2) + "\n"
-
-    return _cached(f"schema-{kind}", make, ".json")
-
-
-def _cached(name: str, make, suffix: str = ".txt") -> str:
-    from memsyn_cli.fingerprint import source_fingerprint
-
-    cached = _cache_dir() / f"{name}-{source_fingerprint()[:20]}{suffix}"
-    try:
-        return cached.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError):
-        pass
-    text = make()
-    try:
-        from memsyn_cli.export.files import write_file
-
-        write_file(cached, text)
-    except Exception:  # noqa: BLE001 - a cache that cannot be written is only slower
-        pass
-    return text
+from memsyn_cli.cache import cached, schema_text  # noqa: F401  (schema_text: `memsyn schema`'s fast path)
 
 
 def _prog_name() -> str:
@@ -97,7 +60,7 @@ def help_text() -> str:
 
     import hashlib
 
-    return _cached(f"help-{cols}-{hashlib.sha256(prog.encode()).hexdigest()[:12]}", make)
+    return cached(f"help-{cols}-{hashlib.sha256(prog.encode()).hexdigest()[:12]}", make)
 
 
 def main() -> None:

@@ -156,7 +156,7 @@ def report(plan: Plan, results: list) -> tuple[dict, dict[str, bytes]]:
     return rec, files
 
 
-def verdict(plan: Plan, rec: dict, results: list) -> tuple[dict, Any]:
+def verdict(plan: Plan, rec: dict, results: list) -> tuple[dict, str | None]:
     """What a sweep's variants mean for the run's exit code (docs/ci.md, *Sweeps*).
 
     Without an objective every variant is a spec of its own: a failed check fails the run. With
@@ -165,10 +165,8 @@ def verdict(plan: Plan, rec: dict, results: list) -> tuple[dict, Any]:
     is feasible the sweep itself fails (a result of its own, exit 1), even if every variant passed
     its checks and only the constraints ruled them out. Bad input (exit 2) and crashes (exit 3)
     count whatever the objective: a variant memsyn could not judge is not a judged variant.
-    Returns ({index: relabelled result}, the sweep's own failing result or None)."""
+    Returns ({index: relabelled result}, the message of the sweep's own failure or None)."""
     from dataclasses import replace
-
-    from memsyn_cli.batch import Result
 
     obj = plan.sweep.objective
     if obj is None:
@@ -177,11 +175,8 @@ def verdict(plan: Plan, rec: dict, results: list) -> tuple[dict, Any]:
         why = f"infeasible variant of sweep {plan.name} (best: {rec['best']})"
         return {r.index: replace(r, status="infeasible", code=0, message=f"{why}: {len(r.failed_checks)} check(s) failed")
                 for r in results if r.status == "failed"}, None
-    last = max((r.index for r in results), default=0)
-    msg = (f"sweep {plan.name}: no feasible variant to {obj.sense} {obj.field} among {rec['ran']} "
-           f"({rec['feasible']} feasible)" + (f"; {rec['note']}" if rec.get("note") else ""))
-    return {}, Result(index=last, name=plan.name, file=plan.file, group=str(Path(plan.file).parent), status="failed",
-                      code=1, message=msg, failed_checks=[msg], sweep=plan.name)
+    return {}, (f"sweep {plan.name}: no feasible variant to {obj.sense} {obj.field} among {rec['ran']} "
+                f"({rec['feasible']} feasible)" + (f"; {rec['note']}" if rec.get("note") else ""))
 
 
 def line(rec: dict) -> str:

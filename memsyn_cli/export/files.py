@@ -36,14 +36,13 @@ from pathlib import Path
 from typing import Callable, Union
 
 from memsyn_cli.errors import InputError, OutputError
+from memsyn_cli.export.pictures import method_figures as _figures  # noqa: F401  (export/report.py's name for it)
+from memsyn_cli.limits import GDS_DB_UNIT_UM, GDS_LIMIT_UM  # noqa: F401  (re-exported: layout/build.py takes it from here)
 
 FORMATS = ("json", "dxf", "gds", "oas", "svg", "png", "html", "gif")  # png: the pictures, and with them motion.gif and report.html
 MARKER = ".memsyn"  # in every folder memsyn makes; its JSON says who made it and from what input
 Writer = Union[bytes, Callable[[Path], None]]  # the file's bytes, or a function that writes it at a path
 Writers = dict[str, Writer]
-# GDSII coordinates are signed 32-bit integers of the database unit (1 nm here): ±2147483647 nm
-GDS_DB_UNIT_UM = 1e-3
-GDS_LIMIT_UM = (2**31 - 1) * GDS_DB_UNIT_UM
 # files memsyn has always written: a folder holding only these (and a design.json or hinge.json) is
 # one an earlier memsyn made before it wrote markers
 _LEGACY = re.compile(r"(design\.json|hinge\.json|mask\.(dxf|gds|oas|svg|lyp)|manifest\.json|report\.html|motion\.gif|[A-Za-z0-9_-]+\.png)")
@@ -446,10 +445,3 @@ def write_files(design, folder: Path, formats, dxf_version: str = "R2010") -> li
 
 def write_design_folder(design, out: Path, formats, marker: dict | None = None) -> Path:
     return write_folder(out, design.name, design_writers(design, formats), marker)
-
-
-def _figures(design) -> dict[str, str]:
-    from memsyn_cli.kinematics import METHODS, method_module
-
-    method = design.kinematics.get("method")
-    return getattr(method_module(method), "FIGURES", {}) if method in METHODS else {}

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 from memsyn_cli.errors import InputError
 from memsyn_cli.topology import chains as ch
-from memsyn_cli.topology import graph
+from memsyn_cli.topology import model
 
 NAMED_EDGES: dict[str, tuple[int, int, list[tuple[int, int]]]] = {  # name -> (links, dof, edges)
     "fourbar": (4, 1, [(0, 1), (1, 2), (2, 3), (3, 0)]),
@@ -68,29 +68,29 @@ def resolve(name_or_id: str, field: str = "mechanism.chain") -> tuple[str, ch.Ch
     return key, ch.lookup(key, field)
 
 
-def topology(name_or_id: str, ground: int | None = None, field: str = "mechanism") -> graph.Topology:
+def topology(name_or_id: str, ground: int | None = None, field: str = "mechanism") -> model.Topology:
     """The PRB graph of a named or atlas chain with one link fixed."""
     name, chain = resolve(name_or_id, f"{field}.chain")
     if ground is None:
         ground = 0  # representative of the first ground orbit (a link with the most joints)
     if not 0 <= ground < chain.links:
         raise InputError(f"ground link {ground} is not a link of {chain.id} (0..{chain.links - 1})", f"{field}.ground")
-    for loop, build in (("fourbar", graph.fourbar), ("parallel-platform-3dof", graph.platform_3dof)):
+    for loop, build in (("fourbar", model.fourbar), ("parallel-platform-3dof", model.platform_3dof)):
         if chain.id == resolve(loop)[1].id:  # by name or by id: a single loop, every ground the same
             return build()  # the named topology, so that its kinematic methods apply
     links = [f"L{k}" for k in range(chain.links)]
-    joints = [graph.JointDef(name=f"J{a}_{b}", links=(links[a], links[b])) for a, b in chain.edges]
-    return graph.Topology(kind=f"{name}" if name == chain.id else f"{name} ({chain.id})", links=links,
+    joints = [model.JointDef(name=f"J{a}_{b}", links=(links[a], links[b])) for a, b in chain.edges]
+    return model.Topology(kind=f"{name}" if name == chain.id else f"{name} ({chain.id})", links=links,
                           ground=links[ground], joints=joints,
-                          mobility=graph.gruebler(chain.links, len(joints)), expected_mobility=chain.dof)
+                          mobility=model.gruebler(chain.links, len(joints)), expected_mobility=chain.dof)
 
 
-def build_chain(mechanism) -> graph.Topology:
+def build_chain(mechanism) -> model.Topology:
     """Topology builder for `mechanism: {kind: chain, chain: NAME|ID, ground: INT}`."""
     return topology(mechanism.chain, mechanism.ground)
 
 
-def chain_of(top: graph.Topology) -> ch.Chain | None:
+def chain_of(top: model.Topology) -> ch.Chain | None:
     """The atlas chain of any Topology (fourbar, platform, chain), or None."""
     idx = {name: k for k, name in enumerate(top.links)}
     edges = [(idx[j.links[0]], idx[j.links[1]]) for j in top.joints]
