@@ -513,14 +513,22 @@ def _refusal(task: Task, message: str) -> Result:
                   message=str(err), sweep=task.sweep, params=task.params)
 
 
-def _stored(task: Task, marker: dict) -> Result | None:
-    rec = marker.get("result")
+def _stored(task: Task, folder: Path, marker: dict) -> Result | None:
+    """The result a folder's marker records, if it is this task's (same input hash) and every file
+    the marker lists is there unchanged (size and SHA-256); else None: the task is run again. A
+    marker that is malformed (hand-edited, another tool's) is no record: run again, not a crash."""
+    from memsyn_cli.digest import intact
+
+    rec, text = marker.get("result"), marker.get("text", "")
     if marker.get("input_hash") != task.input_hash or not isinstance(rec, dict) or rec.get("status") not in ("passed", "failed"):
         return None
+    checks, figures = rec.get("failed_checks") or [], rec.get("figures") or {}
+    if not (isinstance(checks, list) and all(isinstance(c, str) for c in checks) and isinstance(figures, dict)
+            and isinstance(text, str) and intact(folder, marker.get("files"))):
+        return None
     return Result(index=task.index, name=task.name, file=task.file, group=task.group, status=rec["status"],
-                  code=STATUS_CODE[rec["status"]], failed_checks=list(rec.get("failed_checks") or []),
-                  figures=dict(rec.get("figures") or {}), time_s=0.0, skipped=True, sweep=task.sweep,
-                  params=task.params, text=str(marker.get("text", "")))
+                  code=STATUS_CODE[rec["status"]], failed_checks=list(checks), figures=dict(figures), time_s=0.0,
+                  skipped=True, sweep=task.sweep, params=task.params, text=text, folder=str(folder))
 
 
 def run(kind: str, paths, opts: Options, prepare: Callable[[Path, str, int], Prepared]) -> tuple[int, list[Result]]:
@@ -585,9 +593,9 @@ def _run_tasks(kind: str, tasks: list[Task], results: list[Result], sweep_of: di
         echo.err(f"error: {r.message}")
     todo = []
     for t in runnable:
-        stored = None if opts.force or out is None else (m := marker_of(out / t.name)) and _stored(t, m)
+        stored = None if opts.force or out is None else (m := marker_of(out / t.name)) and _stored(t, out / t.name, m)
         if stored:
-            results.append(with_folder(stored, out / t.name))
+            results.append(stored)
         else:
             todo.append(t)
     echo = _Echo(len(todo), opts.quiet, is_tty())
@@ -651,9 +659,13 @@ def _written(r: Result, out: Path | None, task: Task, write_folder) -> Result:
     """Write a finished task's folder here (the client), with the marker that makes it skippable."""
     if out is None or r.files is None:
         return r
+    from memsyn_cli.digest import record
+
     rec = {k: v for k, v in r.record().items() if k not in ("folder", "time_s", "skipped", "peak_rss_mb")}  # same bytes every run
+    files = {name: record(data) for name, data in sorted(r.files.items())}  # what a later skip checks is still there
     try:
-        folder = write_folder(out, r.name, r.files, {"input_hash": task.input_hash, "result": rec, "text": r.text})
+        folder = write_folder(out, r.name, r.files, {"input_hash": task.input_hash, "result": rec, "text": r.text,
+                                                     "files": files})
     except InputError as err:
         return replace(r, status="invalid", code=2, message=str(err), files=None)
     return replace(with_folder(r, folder), files=None)

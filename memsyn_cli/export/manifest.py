@@ -8,23 +8,15 @@ gives the same manifest.
 
 from __future__ import annotations
 
-import hashlib
 import json
 from pathlib import Path
 
 from memsyn_cli import __version__
+from memsyn_cli.digest import sha256
 from memsyn_cli.export.lyp import style
 from memsyn_cli.layout.layers import POLARITY, PRINTING_LAYER
 
 NAME = "manifest.json"
-
-
-def sha256(path: Path) -> str:
-    h = hashlib.sha256()
-    with open(path, "rb") as fp:
-        for block in iter(lambda: fp.read(1 << 20), b""):
-            h.update(block)
-    return h.hexdigest()
 
 
 def content(design, files: dict[str, Path], dxf_version: str) -> dict:
