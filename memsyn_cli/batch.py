@@ -227,9 +227,13 @@ def warm(kind: str) -> None:
 # --------------------------------------------------------------------------- runners
 
 
-def _worker(conn) -> None:
+def _worker(conn, parent: int, inherited: tuple[int, ...]) -> None:
     import signal
 
+    _die_with(parent)
+    for fd in inherited:  # the OUT lock: a worker that outlived its run must not keep the folder locked
+        with contextlib.suppress(OSError):
+            os.close(fd)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides; it terminates us
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     while True:  # (one BLAS thread: execute() holds that limit for every task, wherever it runs)
@@ -242,15 +246,39 @@ def _worker(conn) -> None:
         conn.send(execute(task))
 
 
+def _die_with(parent: int) -> None:
+    """End this worker when the run that forked it dies, even by kill -9 (no cleanup of its own runs
+    then): on Linux the kernel sends SIGKILL (prctl PR_SET_PDEATHSIG), elsewhere a thread sees the
+    parent change (the orphan is adopted) within half a second. A parent already gone: exit now."""
+    import threading
+
+    if sys.platform.startswith("linux"):
+        import ctypes
+        import signal
+
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGKILL), 0, 0, 0)  # 1: PR_SET_PDEATHSIG
+    if os.getppid() != parent:
+        os._exit(1)
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def _crash(task: Task, why: str) -> Result:
     return Result(index=task.index, name=task.name, file=task.file, group=task.group, status="crashed", code=INTERNAL,
                   message=f"{task.file}: the worker running it died ({why}); nothing of it was written",
                   sweep=task.sweep, params=task.params)
 
 
-def run_pool(tasks: list[Task], jobs: int) -> Iterator[Result]:
+def run_pool(tasks: list[Task], jobs: int, inherited: tuple[int, ...] = ()) -> Iterator[Result]:
     """Forked workers (started after `warm`, so each starts with the imports done), one task at a
-    time each; a worker that dies is reported as its task's crash and replaced."""
+    time each; a worker that dies is reported as its task's crash and replaced. Workers die with
+    this process (`_die_with`) and close the file descriptors `inherited` (the OUT lock)."""
     import multiprocessing as mp
     from multiprocessing.connection import wait
 
@@ -262,7 +290,7 @@ def run_pool(tasks: list[Task], jobs: int) -> Iterator[Result]:
 
     def start():
         parent, child = ctx.Pipe()
-        p = ctx.Process(target=_worker, args=(child,), daemon=True)
+        p = ctx.Process(target=_worker, args=(child, os.getpid(), inherited), daemon=True)
         p.start()
         child.close()
         procs.append(p)
@@ -561,13 +589,14 @@ def run(kind: str, paths, opts: Options, prepare: Callable[[Path, str, int], Pre
             sweep_of[prep.sweep.name] = prep.sweep
         tasks.extend(prep.tasks)
     with contextlib.ExitStack() as held:
+        lock = None
         if out is not None and tasks:  # one run at a time writes OUT: held from the checks to the summary
-            held.enter_context(locked(out))
-        return _run_tasks(kind, tasks, results, sweep_of, opts, t0)
+            lock = held.enter_context(locked(out))
+        return _run_tasks(kind, tasks, results, sweep_of, opts, t0, () if lock is None else (lock,))
 
 
 def _run_tasks(kind: str, tasks: list[Task], results: list[Result], sweep_of: dict, opts: Options,
-               t0: float) -> tuple[int, list[Result]]:
+               t0: float, lock: tuple[int, ...] = ()) -> tuple[int, list[Result]]:
     from memsyn_cli import sweep as sweeps
     from memsyn_cli.export.files import foreign_error, marker_of, write_file, write_folder
 
@@ -605,7 +634,7 @@ def _run_tasks(kind: str, tasks: list[Task], results: list[Result], sweep_of: di
             stream = run_dask(todo, opts.scheduler, opts.jobs)
         elif opts.jobs > 1 and len(todo) > 1:
             warm(kind)
-            stream = run_pool(todo, opts.jobs)
+            stream = run_pool(todo, opts.jobs, lock)
         else:
             stream = run_here(todo)
         if todo:

@@ -4,7 +4,12 @@ design.json files, unbounded work. In-process (`cli` fixture) unless the test is
 
 from __future__ import annotations
 
+import contextlib
 import json
+import os
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -79,3 +84,204 @@ def test_a_malformed_marker_field_reruns_the_spec(cli, spec, tmp_path, edit):
     code, text = synth(cli, spec, out)
     assert code == 0 and "0 skipped" in text and "internal error" not in text, text
     assert json.loads(m.read_text())["result"]["failed_checks"] == []  # the rerun wrote a good marker
+
+
+# ---------------------------------------------------------------- 2. workers die with their batch
+
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc; PR_SET_PDEATHSIG is Linux's")
+def test_workers_die_with_a_killed_batch_and_leave_no_lock(tmp_path, spec):
+    """kill -9 of a `--jobs 2` batch while both workers are busy (each stops itself at render:
+    busy for ever, as far as the batch knows): the workers end within seconds, they never held
+    OUT's lock, and the next run into OUT is not refused."""
+    import psutil
+
+    b = tmp_path / "b.yaml"
+    b.write_text(fourbar_spec("t-rel-b"))
+    out = tmp_path / "out"
+    env = {**os.environ, "MEMSYN_TEST_SIGNAL": "render:STOP"}
+    batch = subprocess.Popen([sys.executable, "-m", "memsyn_cli", "synth", spec, b, "-o", out, "--formats", "json",
+                              "--jobs", "2"], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    workers: list = []
+    try:
+        deadline = time.monotonic() + 90
+        while time.monotonic() < deadline and batch.poll() is None:
+            workers = [w for w in psutil.Process(batch.pid).children() if _status(w) == psutil.STATUS_STOPPED]
+            if len(workers) == 2:
+                break
+            time.sleep(0.2)
+        assert len(workers) == 2, "the workers never got busy"
+        real_out = os.path.realpath(out)
+        held = [w.pid for w in workers if any(os.path.realpath(f"/proc/{w.pid}/fd/{fd}") == real_out
+                                              for fd in os.listdir(f"/proc/{w.pid}/fd"))]
+        assert not held, f"workers {held} hold a descriptor of OUT (its lock)"
+        batch.kill()
+        batch.wait(10)
+        gone, alive = psutil.wait_procs(workers, timeout=10)
+        assert not alive, f"workers {[w.pid for w in alive]} outlived the killed batch"
+    finally:  # whatever happened: no process of this test left behind (orphans are no longer children)
+        for w in [*workers, *psutil.Process().children(recursive=True)]:
+            with contextlib.suppress(psutil.Error):
+                w.kill()
+    r = subprocess.run([sys.executable, "-m", "memsyn_cli", "synth", spec, "-o", out, "--formats", "json", "--jobs", "1"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+
+
+def _status(p) -> str:
+    import psutil
+
+    try:
+        return p.status()
+    except psutil.Error:
+        return ""
+
+
+# ---------------------------------------------------------------- 3. a crafted GDS is bounded before flattening
+
+def _gds(path: Path, build) -> Path:
+    import gdstk
+
+    lib = gdstk.Library(unit=1e-6, precision=1e-9)
+    build(lib, gdstk)
+    lib.write_gds(str(path))
+    return path
+
+
+def _nested_arrays(lib, gdstk):
+    """Arrays of arrays of one square: 10^12 squares in a few hundred bytes (the 358-byte case:
+    gdstk's flattening segfaulted, exit 139)."""
+    cell = lib.new_cell("SQ")
+    cell.add(gdstk.rectangle((0, 0), (1, 1)))
+    for k in range(4):
+        outer = lib.new_cell(f"A{k}")
+        outer.add(gdstk.Reference(cell, columns=1000, rows=1000, spacing=(2 * 2000 ** k, 2 * 2000 ** k)))
+        cell = outer
+
+
+def _nine_million(lib, gdstk):
+    """One 3000 x 3000 array of a square: 9 M rectangles (the 266-byte case: past 120 s)."""
+    sq = lib.new_cell("SQ")
+    sq.add(gdstk.rectangle((0, 0), (1, 1)))
+    lib.new_cell("TOP").add(gdstk.Reference(sq, columns=3000, rows=3000, spacing=(2, 2)))
+
+
+@pytest.mark.parametrize("build", [_nested_arrays, _nine_million])
+def test_a_gds_that_expands_past_the_limit_is_refused_before_flattening(tmp_path, build):
+    """In a subprocess: the crash it reproduces would take the test runner with it."""
+    gds = _gds(tmp_path / "crafted.gds", build)
+    assert gds.stat().st_size < 1000
+    t0 = time.monotonic()
+    r = subprocess.run([sys.executable, "-m", "memsyn_cli", "drc", gds], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2, (r.returncode, r.stderr[-500:])
+    assert r.stderr.startswith(f"error: {gds}: expands to ") and "polygons, more than memsyn judges" in r.stderr, r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1 and time.monotonic() - t0 < 30
+
+
+def test_the_expansion_count_is_exact(tmp_path):
+    """The count on the hierarchy equals what flattening makes, on a small nested file (arrays,
+    plain references, polygons at every level)."""
+    import gdstk
+
+    from memsyn_cli.layout import drc
+
+    def build(lib, gd):
+        sq = lib.new_cell("SQ")
+        sq.add(gd.rectangle((0, 0), (1, 1)), gd.regular_polygon((5, 5), 1, 7))
+        mid = lib.new_cell("MID")
+        mid.add(gd.Reference(sq, columns=3, rows=2, spacing=(20, 20)), gd.Reference(sq, (100, 0)),
+                gd.rectangle((0, 50), (4, 54)))
+        lib.new_cell("TOP").add(gd.Reference(mid, columns=2, rows=1, spacing=(500, 0)), gd.Reference(sq, (0, -50)))
+
+    lib = gdstk.read_gds(str(_gds(tmp_path / "n.gds", build)))
+    flat = [p for c in lib.top_level() for p in c.get_polygons(apply_repetitions=True, include_paths=True)]
+    assert drc.gds_expansion(lib) == (len(flat), sum(len(p.points) for p in flat), 7) == (17, 17 * 4 + 8 * 3, 7)
+
+
+@pytest.mark.parametrize("what", ["empty", "unmapped"])
+def test_a_gds_with_nothing_on_the_silicon_layers_is_not_judged_clean(cli, tmp_path, what):
+    def build(lib, gd):
+        cell = lib.new_cell("TOP")
+        if what == "unmapped":
+            cell.add(gd.rectangle((0, 0), (100, 100), layer=63))
+
+    gds = _gds(tmp_path / "m.gds", build)
+    code, out, err = cli("drc", gds)
+    assert code == 2 and "nothing to judge: no polygon on the silicon layers (device 1/0, anchor 2/0" in err, (code, out, err)
+
+
+# ---------------------------------------------------------------- 5, 6. a hand-edited design.json
+
+@pytest.fixture(scope="module")
+def design_json(tmp_path_factory, spec) -> Path:
+    from typer.testing import CliRunner
+
+    from memsyn_cli.cli import app
+
+    out = tmp_path_factory.mktemp("design")
+    r = CliRunner().invoke(app, ["synth", str(spec), "-o", str(out), "--formats", "json", "--jobs", "1"])
+    assert r.exit_code == 0, r.output
+    return out / "t-rel" / "design.json"
+
+
+def _edited(design_json: Path, folder: Path, edit) -> Path:
+    data = json.loads(design_json.read_text())
+    edit(data["layout"]["layers"])
+    folder.mkdir(exist_ok=True)
+    (folder / "design.json").write_text(json.dumps(data))
+    return folder / "design.json"
+
+
+def _bow_tie(layers) -> str:
+    """Move one vertex of a link across its outline: a self-intersection (a hand edit)."""
+    poly = next(p for p in layers["device"]["polygons"] if p["tag"].startswith("link:"))
+    ext = poly["exterior"]
+    k = max(range(len(ext)), key=lambda i: ext[i][0])  # the rightmost vertex, pulled far left
+    ext[k] = [min(x for x, _ in ext) - 50.0, ext[k][1]]
+    return poly["tag"]
+
+
+def test_drc_of_a_hand_moved_vertex_is_a_validity_violation(cli, design_json, tmp_path):
+    """Judged, not a GEOS exception (exit 3): a DRC's work is to report a bad polygon where it is,
+    with the rest of the layout judged too; refusing the file would hide both."""
+    tag = {}
+    path = _edited(design_json, tmp_path / "d", lambda layers: tag.setdefault("t", _bow_tie(layers)))
+    code, out, err = cli("drc", path)
+    assert code == 1, (code, out, err)
+    assert f"validity at " in out and f"device/{tag['t']}: self-intersection" in out, out
+
+
+def test_export_refuses_a_self_intersecting_polygon(cli, design_json, tmp_path):
+    path = _edited(design_json, tmp_path / "e", _bow_tie)
+    code, out, err = cli("export", path, "--gds", "--dxf")
+    assert code == 1 and "layout-valid: invalid polygons" in err and "no mask written" in err, (code, out, err)
+    assert not (path.parent / "mask.gds").exists() and not (path.parent / "mask.dxf").exists()
+    code, out, err = cli("export", design_json, "--gds", "-o", tmp_path / "good")  # the untouched design exports
+    assert code == 0 and (tmp_path / "good" / "mask.gds").is_file(), err
+
+
+# ---------------------------------------------------------------- 7. unbounded work has a limit
+
+def _many_rectangles(layers):
+    layers["etch"]["polygons"] = [{"exterior": [[20.0 * i, 0], [20.0 * i + 10, 0], [20.0 * i + 10, 10], [20.0 * i, 10]],
+                                   "holes": [], "tag": ""} for i in range(60_000)]
+
+
+def _huge_polygon(layers):
+    import numpy as np
+
+    th = np.linspace(0, 2 * np.pi, 150_000, endpoint=False)
+    layers["etch"]["polygons"] = [{"exterior": np.round(np.c_[1e4 * np.cos(th), 1e4 * np.sin(th)], 3).tolist(),
+                                   "holes": [], "tag": ""}]
+
+
+@pytest.mark.parametrize("command", ["drc", "export"])
+@pytest.mark.parametrize("edit, what", [(_many_rectangles, " polygons, more than"), (_huge_polygon, " 150000 vertices in one polygon, more than")])
+def test_a_layout_past_the_limits_is_refused(cli, design_json, tmp_path, command, edit, what):
+    from memsyn_cli import limits
+
+    assert limits.MAX_POLYGONS < 60_000 and limits.MAX_POLYGON_VERTICES < 150_000  # the cases are past the limits
+    path = _edited(design_json, tmp_path / "big", edit)
+    t0 = time.monotonic()
+    code, out, err = cli(command, path, *(["--gds"] if command == "export" else []))
+    assert code == 2 and what in err and "more than memsyn judges" in err, (code, out, err[-500:])
+    assert time.monotonic() - t0 < 20 and not (path.parent / "mask.gds").exists()

@@ -99,7 +99,10 @@ def inputs(source: Path, spec_path: Path | None = None, override: dict | None = 
             raise InputError("the design has no layout (its checks failed before the mask was drawn)", "layout", str(source))
         spec = design.design_spec(str(source))
         fields, lmap, tol, origin = spec.process.model_dump(), _lmap(spec), spec.layout.arc_tolerance_um, str(source)
-        layers, tagged, top = drc.layers_of_layout(design.layout), drc.tagged_of_layout(design.layout), design.name
+        layers, top = drc.layers_of_layout(design.layout), design.name
+        if (why := drc.size_error(*drc.layers_size(layers))):  # before any geometry is built
+            raise InputError(why, "layout", str(source))
+        tagged = drc.tagged_of_layout(design.layout)
     if override:
         if "min_trench_um" in override:
             fields.pop("aspect_ratio", None)
@@ -115,9 +118,15 @@ def inputs(source: Path, spec_path: Path | None = None, override: dict | None = 
     if layers is None:
         try:
             layers = drc.layers_of_gds(source, lmap)
+        except InputError as err:  # beyond memsyn's limits once expanded
+            raise err.located(str(source), None) from None
         except Exception as exc:  # gdstk's own message for a file that is no GDS
             raise InputError(f"cannot read as GDSII: {exc}", "", str(source)) from None
         tagged, top = {}, source.stem
+    if not any(layers.get(name) for name in drc.SILICON):
+        on = ", ".join(f"{name} {lmap[name][0]}/{lmap[name][1]}" for name in drc.SILICON if name in lmap)
+        raise InputError(f"nothing to judge: no polygon on the silicon layers ({on}; layer map from {origin})", "",
+                         str(source))
     return layers, drc.rules_for(process, tol), tagged, lmap, top, process, origin
 
 

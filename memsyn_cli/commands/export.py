@@ -24,8 +24,11 @@ def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str,
         return error(err)
     chosen = (("dxf", dxf), ("gds", gds), ("oas", oas), ("svg", svg), ("png", png), ("gif", report), ("html", report))
     formats = [f for f, on in chosen if on] or ["dxf", "gds", "oas", "svg", "png"]
-    if design.layout is None and set(formats) & {"dxf", "gds", "oas", "svg"}:
+    masks = set(formats) & {"dxf", "gds", "oas", "svg"}
+    if design.layout is None and masks:
         return error(f"{path}: the design has no layout (its hinges did not fit); nothing to export as a mask", 1)
+    if design.layout is not None and (why := _unfit(design.layout, bool(masks))):
+        return error(f"{path}: {why[0]}", why[1])
     folder = out or path.parent
     if (why := folder_error(folder)):
         return error(why)
@@ -37,3 +40,16 @@ def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str,
         typer.echo(f"wrote {p}")
     return 0
 
+
+def _unfit(layout, masks: bool) -> tuple[str, int] | None:
+    """Why a saved layout cannot be exported, with the exit code: beyond memsyn's size limits (bad
+    input, 2), or, when a mask is asked for, polygons that fail synth's own `layout-valid` check (a
+    hand-edited design.json: gdstk would write a self-intersecting polygon silently; a failed check, 1)."""
+    from memsyn_cli.layout import drc
+    from memsyn_cli.layout.build import validity
+
+    if (why := drc.size_error(*drc.layers_size(drc.layers_of_layout(layout)))):
+        return f"layout: {why}", 2
+    if masks and not (valid := validity(layout)).passed:
+        return f"{valid.name}: {valid.detail}; no mask written", 1
+    return None

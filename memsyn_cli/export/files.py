@@ -129,10 +129,21 @@ def _holder(folder: Path) -> str:
             for line in fh:
                 f = line.split()
                 if len(f) > 5 and f[1] == "FLOCK" and f[5] == key and f[4] != str(os.getpid()):
-                    return f"pid {f[4]}"
+                    return f"pid {f[4]}" + ("" if _alive(int(f[4])) else ", which has exited: a process it forked "
+                                            "still holds the lock")
     except (OSError, ValueError):
         pass
     return "a live process"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # another user's process: alive
+        pass
+    return True
 
 
 @contextlib.contextmanager
@@ -140,11 +151,12 @@ def locked(folder: Path):
     """Hold the advisory lock (flock) of output folder `folder` (made if need be) for the block;
     refuse (OutputError, exit 2) while another live process holds it. The lock is on the folder
     itself, not on a file in it: nothing to leave behind, and the kernel drops it when its holder
-    dies, so a killed run never leaves a stale lock. Forked workers share their parent's lock."""
+    dies, so a killed run never leaves a stale lock. Yields the lock's file descriptor: a process
+    forked in the block shares the lock until it closes its copy (batch's workers do, at once)."""
     try:
         import fcntl
     except ImportError:  # pragma: no cover - not POSIX: no lock
-        yield
+        yield None
         return
     folder = Path(folder)
     _mkdir(folder)
@@ -158,7 +170,7 @@ def locked(folder: Path):
                               "end or choose another -o") from None
         except OSError:  # a file system without flock: go on unlocked, as before locks
             pass
-        yield
+        yield fd
     finally:
         os.close(fd)  # drops the lock
 

@@ -31,6 +31,8 @@ import numpy as np
 import shapely
 from shapely.geometry import Polygon
 
+from memsyn_cli.errors import InputError
+
 MAX_VERTICES = 4000  # per GDS boundary: readers that take the record length as signed break above 4095
 GRID_UM = 1e-3
 SILICON = ("device", "anchor")  # the layers whose union is the silicon that stays
@@ -595,8 +597,17 @@ def layers_of_layout(layout) -> dict:
 
 
 def tagged_of_layout(layout) -> dict[str, Polygon]:
-    return {p.tag: Polygon(p.exterior, p.holes) for p in layout.layers["device"].polygons if p.tag} \
-        if "device" in layout.layers else {}
+    """The tagged device polygons (links, beams) for the hinge connectivity rule. A polygon that is
+    not valid (a hand-edited design.json) is the `validity` rule's violation; here it is the silicon
+    it encloses (made valid, polygonal part only), so that the other rules still judge the rest."""
+    if "device" not in layout.layers:
+        return {}
+    out = {}
+    for p in layout.layers["device"].polygons:
+        if p.tag:
+            g = Polygon(p.exterior, p.holes)
+            out[p.tag] = g if g.is_valid else shapely.make_valid(g).buffer(0)
+    return out
 
 
 def unkeyhole(points: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
@@ -624,12 +635,72 @@ def unkeyhole(points: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
     return rings[0], rings[1:]
 
 
+def _copies(element) -> int:
+    """How many copies an element's repetition (a GDS array reference, an OASIS repetition) makes."""
+    rep = getattr(element, "repetition", None)
+    return max(1, int(rep.size)) if rep is not None else 1
+
+
+def gds_expansion(lib) -> tuple[int, int, int]:
+    """(polygons, vertices, largest polygon's vertices) that flattening the library's top cells would
+    make, counted on the hierarchy without flattening it: each cell's own polygons and paths, plus
+    each reference's cell times its array's copies, memoised per cell. A crafted file of a few
+    hundred bytes (arrays of arrays) can stand for 10^12 polygons, which flattening would try to
+    build (gdstk segfaults). A cell that contains itself is refused."""
+    memo: dict[int, tuple[int, int, int]] = {}
+    walking: set[int] = set()
+
+    def size(cell) -> tuple[int, int, int]:
+        key = id(cell)
+        if key in memo:
+            return memo[key]
+        if key in walking:
+            raise InputError(f"cell {cell.name!r} contains itself (a reference cycle): not a GDSII layout")
+        walking.add(key)
+        own = list(cell.polygons) + [q for path in cell.paths for q in path.to_polygons()]
+        n = sum(_copies(q) for q in own)
+        v = sum(_copies(q) * len(q.points) for q in own)
+        biggest = max((len(q.points) for q in own), default=0)
+        for ref in cell.references:
+            if isinstance(ref.cell, str) or not hasattr(ref.cell, "references"):  # a missing or raw cell: no polygons
+                continue
+            k = _copies(ref)
+            cn, cv, cb = size(ref.cell)
+            n, v, biggest = n + k * cn, v + k * cv, max(biggest, cb)
+        walking.discard(key)
+        memo[key] = (n, v, biggest)
+        return memo[key]
+
+    totals = [size(c) for c in lib.top_level() if hasattr(c, "references")]
+    return sum(t[0] for t in totals), sum(t[1] for t in totals), max((t[2] for t in totals), default=0)
+
+
+def size_error(polygons: int, vertices: int, biggest: int) -> str | None:
+    """Why a layout this large is refused (memsyn_cli.limits, README *Limits*), or None."""
+    from memsyn_cli.limits import MAX_POLYGON_VERTICES, MAX_POLYGONS, MAX_TOTAL_VERTICES
+
+    for what, n, cap in (("polygons", polygons, MAX_POLYGONS), ("vertices", vertices, MAX_TOTAL_VERTICES),
+                         ("vertices in one polygon", biggest, MAX_POLYGON_VERTICES)):
+        if n > cap:
+            return f"{n} {what}, more than memsyn judges ({cap}; README, Limits): not checked"
+    return None
+
+
+def layers_size(layers: dict) -> tuple[int, int, int]:
+    """(polygons, vertices, largest ring's vertices) of layers {name: [(exterior, holes, tag)]}."""
+    rings = [len(r) for items in layers.values() for ext, holes, _ in items for r in (ext, *holes)]
+    return sum(map(len, layers.values())), sum(rings), max(rings, default=0)
+
+
 def layers_of_gds(path, layer_map: dict[str, tuple[int, int]]) -> dict:
     """A GDS file's polygons by layer name (flattened; boundaries only; unnamed layers ignored);
-    keyhole outlines back as polygons with holes (`unkeyhole`)."""
+    keyhole outlines back as polygons with holes (`unkeyhole`). What flattening would make is
+    counted first and refused past memsyn's limits (InputError), before anything is expanded."""
     import gdstk
 
     lib = gdstk.read_gds(str(path))
+    if (why := size_error(*gds_expansion(lib))):
+        raise InputError(f"expands to {why}")
     tops = lib.top_level()
     by_num = {v: k for k, v in layer_map.items()}
     out: dict[str, list] = {k: [] for k in layer_map}
