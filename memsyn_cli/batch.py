@@ -104,7 +104,9 @@ def discover_named(paths: Iterable[Path]) -> list[tuple[Path, bool]]:
     """`discover`, with whether each file was named on the command line (not found in a folder)."""
     found, seen = [], set()
     for p in map(Path, paths):
-        files = (sorted(f for f in p.rglob("*") if f.suffix in (".yaml", ".yml") and f.is_file()
+        # every *.yaml that is not a folder: a symbolic link to nothing or to a device is named in an
+        # error (loader.read), not skipped silently
+        files = (sorted(f for f in p.rglob("*") if f.suffix in (".yaml", ".yml") and not f.is_dir()
                         and not any(part.startswith(".") for part in f.relative_to(p).parts))
                  if p.is_dir() else [p])
         for f in files:
@@ -120,6 +122,8 @@ def other_kind(f: Path, kind: str) -> str | None:
     keys say so): a folder of specs may hold both kinds, as specs/ and specs/hinges/ do."""
     import re
 
+    if not f.is_file():  # a FIFO would block; loading it names the problem
+        return None
     try:
         with open(f, encoding="utf-8", errors="replace") as fh:
             keys = set(re.findall(r"^([A-Za-z_]+)\s*:", fh.read(200_000), re.M))
@@ -561,7 +565,7 @@ def _stored(task: Task, folder: Path, marker: dict) -> Result | None:
 
 def run(kind: str, paths, opts: Options, prepare: Callable[[Path, str, int], Prepared]) -> tuple[int, list[Result]]:
     """Run every spec under `paths`; returns the exit code (the worst) and the results."""
-    from memsyn_cli.export.files import locked
+    from memsyn_cli.export.files import locked, probe
 
     t0 = time.perf_counter()
     named = discover_named(paths)
@@ -592,6 +596,7 @@ def run(kind: str, paths, opts: Options, prepare: Callable[[Path, str, int], Pre
         lock = None
         if out is not None and tasks:  # one run at a time writes OUT: held from the checks to the summary
             lock = held.enter_context(locked(out))
+            probe(out)  # a read-only or full OUT: refused now, not after the synthesis
         return _run_tasks(kind, tasks, results, sweep_of, opts, t0, () if lock is None else (lock,))
 
 

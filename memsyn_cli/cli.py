@@ -13,6 +13,8 @@ from typing import List, Optional
 import typer
 
 from memsyn_cli import __version__
+from memsyn_cli.errors import INTERRUPTED as _INTERRUPTED
+from memsyn_cli.errors import Terminated
 from memsyn_cli.commands import drc as drc_command
 from memsyn_cli.commands import hinge as hinge_command
 from memsyn_cli.commands import types as types_command
@@ -97,15 +99,6 @@ types_command.register(app)
 validate_command.register(app)
 drc_command.register(app)
 verify_command.register(app)
-
-
-class Terminated(KeyboardInterrupt):
-    """SIGTERM (CI timeouts, `kill`): unwinds like Ctrl-C, so every temporary file is removed on the
-    way (and `except Exception` does not catch it), but the exit code is 128 + 15 = 143 as the
-    convention has it (Ctrl-C: 128 + 2 = 130)."""
-
-
-_INTERRUPTED = "error: interrupted; the outputs written before are intact, nothing is half-written"
 
 
 def main() -> None:

@@ -64,6 +64,31 @@ def help_text() -> str:
 
 
 def main() -> None:
+    """SIGTERM and Ctrl-C print the "interrupted" line from here on, start-up included (the CLI's
+    own handler, memsyn_cli.cli.main, takes over once it is loaded)."""
+    import signal
+
+    from memsyn_cli.errors import INTERRUPTED, Terminated
+
+    def terminated(signum, frame):
+        raise Terminated
+
+    signal.signal(signal.SIGTERM, terminated)
+    try:
+        if "MEMSYN_TEST_SIGNAL" in os.environ:  # the tests' interruption at start-up ("start:TERM")
+            from memsyn_cli.export.files import _test_signal
+
+            _test_signal("start")
+        _dispatch()
+    except Terminated:
+        sys.stderr.write(INTERRUPTED + "\n")
+        sys.exit(128 + signal.SIGTERM)
+    except KeyboardInterrupt:
+        sys.stderr.write(INTERRUPTED + "\n")
+        sys.exit(128 + signal.SIGINT)
+
+
+def _dispatch() -> None:
     args = sys.argv[1:]
     if args == ["--version"]:
         from memsyn_cli import __version__

@@ -23,11 +23,10 @@ class InputError(Exception):
         return InputError(self.message, self.field, file or self.file, line if line is not None else self.line)
 
     def __str__(self) -> str:
-        where = self.file or "<spec>"
-        if self.line is not None:
-            where += f":{self.line}"
-        field = f" {self.field}:" if self.field else ""
-        return f"{where}:{field} {self.message}"
+        """FILE:LINE: field: message; without a file (an error about the command line, say), the
+        parts it has: never a placeholder where the file name belongs."""
+        where = self.file + (f":{self.line}" if self.line is not None and self.file else "")
+        return "".join(f"{part}: " for part in (where, self.field) if part) + self.message
 
 
 def degenerate(exc) -> InputError:
@@ -52,3 +51,12 @@ def internal_message(exc: BaseException) -> str:
     text = str(exc).splitlines()[0][:300] if str(exc) else ""
     return (f"internal error (a bug in memsyn, please report it): {type(exc).__name__}"
             + (f": {text}" if text else "") + "; run with --debug for the traceback")
+
+
+class Terminated(KeyboardInterrupt):
+    """SIGTERM (CI timeouts, `kill`): unwinds like Ctrl-C, so every temporary file is removed on the
+    way (and `except Exception` does not catch it), but the exit code is 128 + 15 = 143 as the
+    convention has it (Ctrl-C: 128 + 2 = 130)."""
+
+
+INTERRUPTED = "error: interrupted; the outputs written before are intact, nothing is half-written"

@@ -18,5 +18,7 @@ MAX_POLYGONS = 50_000
 MAX_TOTAL_VERTICES = 1_000_000
 MAX_POLYGON_VERTICES = 100_000  # one ring as read; the mask writer splits it into 4000-vertex boundaries
 
-# a sweep's value lists, counted in the YAML before it is composed (MAX_VARIANTS bounds their product)
-MAX_SWEEP_VALUES = 10_000
+# a spec's YAML values (keys, scalars and aliases; a sweep's lists included), counted by libyaml's event
+# parser before PyYAML composes it (about 0.2 ms a value): a spec is a few hundred; spec.sweep.MAX_VARIANTS
+# (1000) bounds a sweep's variants
+MAX_SPEC_VALUES = 20_000

@@ -285,3 +285,83 @@ def test_a_layout_past_the_limits_is_refused(cli, design_json, tmp_path, command
     code, out, err = cli(command, path, *(["--gds"] if command == "export" else []))
     assert code == 2 and what in err and "more than memsyn judges" in err, (code, out, err[-500:])
     assert time.monotonic() - t0 < 20 and not (path.parent / "mask.gds").exists()
+
+
+# ---------------------------------------------------------------- 7, the small ones
+
+def test_sigterm_at_start_up_prints_the_interrupted_line(spec, tmp_path):
+    """A SIGTERM before the CLI is loaded (it killed the process silently: no line, exit -15)."""
+    env = {**os.environ, "MEMSYN_TEST_SIGNAL": "start:TERM"}
+    r = subprocess.run([sys.executable, "-m", "memsyn_cli", "synth", spec, "-o", tmp_path / "out"], env=env,
+                       capture_output=True, text=True, timeout=60)
+    assert r.returncode == 143 and r.stderr.strip().startswith("error: interrupted"), (r.returncode, r.stderr)
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_huge_sweep_list_is_refused_fast(cli, tmp_path):
+    from memsyn_cli.limits import MAX_SPEC_VALUES
+
+    values = ", ".join(str(3 + k % 1000 * 1e-3) for k in range(120_000))  # 850 kB: under the 1 MB cap
+    p = tmp_path / "zip.yaml"
+    p.write_text(fourbar_spec("t-zip") + f"sweep:\n  zip:\n    hinges.width_um: [{values}]\n")
+    t0 = time.monotonic()
+    code, out, err = cli("synth", p, "-o", tmp_path / "out", "--formats", "json")
+    assert code == 2 and f"error: {p}:12: more than {MAX_SPEC_VALUES} values" in err, err
+    assert time.monotonic() - t0 < 10
+
+
+def test_a_zip_past_the_variants_says_zip(cli, tmp_path):
+    from memsyn_cli.spec.sweep import MAX_VARIANTS
+
+    p = tmp_path / "zip.yaml"
+    p.write_text(fourbar_spec("t-zip") + "sweep:\n  zip:\n    hinges.width_um: [" + ", ".join(["4"] * (MAX_VARIANTS + 1)) + "]\n")
+    code, out, err = cli("synth", p, "-o", tmp_path / "out", "--formats", "json")
+    assert code == 2 and f"sweep.zip: {MAX_VARIANTS + 1} variants; at most {MAX_VARIANTS}" in err, err
+
+
+def test_no_placeholder_where_the_file_belongs(cli, tmp_path):
+    (tmp_path / "empty").mkdir()
+    code, out, err = cli("synth", tmp_path / "empty", "-o", tmp_path / "out")
+    assert code == 2 and err.strip() == f"error: no spec files (*.yaml, *.yml) in {tmp_path / 'empty'}", err
+    from memsyn_cli.errors import InputError
+
+    assert str(InputError("m", "a.b")) == "a.b: m" and str(InputError("m", "", "f.yaml", 3)) == "f.yaml:3: m"
+
+
+def test_a_binary_name_is_refused(cli, tmp_path):
+    p = tmp_path / "bin.yaml"
+    p.write_text(fourbar_spec("t-bin").replace("name: t-bin", "name: !!binary dC1iaW4="))
+    code, out, err = cli("synth", p, "-o", tmp_path / "out", "--formats", "json")
+    assert code == 2 and f"error: {p}:1: binary values are not spec values" in err, err
+
+
+def test_a_spec_link_to_a_device_or_to_nothing_is_named(cli, tmp_path, spec):
+    d = tmp_path / "specs"
+    d.mkdir()
+    (d / "dangling.yaml").symlink_to(tmp_path / "nowhere.yaml")
+    if Path("/dev/zero").exists():
+        (d / "zero.yaml").symlink_to("/dev/zero")
+    (d / "good.yaml").symlink_to(spec)
+    code, out, err = cli("synth", d, "-o", tmp_path / "out", "--formats", "json", "--jobs", "1")
+    assert code == 2 and f"error: {d / 'dangling.yaml'}: cannot read the spec: a symbolic link to nothing" in err, err
+    assert not Path("/dev/zero").exists() or f"error: {d / 'zero.yaml'}: cannot read the spec: not a regular file" in err
+    assert "1 passed" in out
+
+
+def test_an_unwritable_out_is_refused_before_the_synthesis(cli, spec, tmp_path, monkeypatch):
+    """A full disk (ENOSPC on the probe) is noticed before any design is synthesised."""
+    import errno
+    import tempfile
+
+    from memsyn_cli import pipeline
+
+    def full(*a, **k):
+        raise OSError(errno.ENOSPC, "No space left on device", str(tmp_path / "out"))
+
+    def never(*a, **k):
+        raise AssertionError("synthesised before the output folder was checked")
+
+    monkeypatch.setattr(tempfile, "mkstemp", full)
+    monkeypatch.setattr(pipeline, "run", never)
+    code, out, err = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json", "--jobs", "1")
+    assert code == 2 and "cannot write: No space left on device" in err, (code, out, err)

@@ -65,7 +65,7 @@ def file_mode() -> int:
 
 def _test_signal(point: str) -> None:
     """For the tests of interrupted runs only: MEMSYN_TEST_SIGNAL=<point>:<SIGNAL> makes this
-    process send itself SIGNAL at `point` (render, staged, between-renames)."""
+    process send itself SIGNAL at `point` (start, render, staged, between-renames)."""
     at = os.environ.get("MEMSYN_TEST_SIGNAL", "")
     if at.partition(":")[0] == point:
         os.kill(os.getpid(), getattr(signal, "SIG" + at.partition(":")[2]))
@@ -173,6 +173,18 @@ def locked(folder: Path):
         yield fd
     finally:
         os.close(fd)  # drops the lock
+
+
+def probe(folder: Path, size: int = 1 << 16) -> None:
+    """Write and remove a small file in `folder`, so that a read-only or full output folder is an
+    OutputError (exit 2) before minutes of work whose results could not be written."""
+    with _oserror(folder):
+        fd, tmp = tempfile.mkstemp(prefix=".memsyn-probe-", dir=folder)
+        try:
+            os.write(fd, b"\0" * size)
+        finally:
+            os.close(fd)
+            os.unlink(tmp)
 
 
 # --------------------------------------------------------------------------- the marker

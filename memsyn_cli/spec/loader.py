@@ -14,6 +14,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from memsyn_cli.errors import InputError
+from memsyn_cli.limits import MAX_SPEC_VALUES
 
 M = TypeVar("M", bound=BaseModel)
 LineMap = dict[tuple, int]
@@ -42,14 +43,27 @@ _Loader.add_implicit_resolver(
                 |[-+]?\.(?:inf|Inf|INF)
                 |\.(?:nan|NaN|NAN))$""", re.X),
     list("-+0123456789."))
+
+
+def _refuse_tag(loader, node):
+    """Binary data, sets and ordered pairs are YAML types no spec field takes (`name: !!binary ...`
+    would reach the spec as bytes, which pydantic turns into a string)."""
+    raise yaml.constructor.ConstructorError(None, None, f"{node.tag.rsplit(':', 1)[-1]} values are not spec values "
+                                            "(write plain numbers, strings, lists and mappings)", node.start_mark)
+
+
+for _tag in ("binary", "set", "omap", "pairs"):
+    _Loader.add_constructor(f"tag:yaml.org,2002:{_tag}", _refuse_tag)
 _NOT_PLAIN = re.compile(r"[-+]?(?:[0-9][0-9_]*(?::[0-5]?[0-9])+(?:\.[0-9_]*)?|0[xob][0-9a-fA-F_]+|0[0-9_]+|"
                         r"[0-9][0-9_]*_[0-9_]*(?:\.[0-9_]*)?|[0-9]{%d,})" % MAX_DIGITS)
 
 
-def _nesting(text: str, file: str) -> None:
-    """Refuse deep nesting before composing (the event parser is iterative, the composer is not)."""
-    depth = 0
-    for ev in yaml.parse(text, Loader=_Loader):
+def _shape(text: str, file: str) -> None:
+    """Refuse deep nesting and too many values before composing: the event parser is iterative and,
+    from libyaml, fast; PyYAML's composer recurses (~500 levels overflow the stack) and takes about
+    0.2 ms a value (a 120,000-value sweep list took minutes)."""
+    depth = values = 0
+    for ev in yaml.parse(text, Loader=getattr(yaml, "CSafeLoader", _Loader)):
         if isinstance(ev, (yaml.MappingStartEvent, yaml.SequenceStartEvent)):
             depth += 1
             if depth > MAX_DEPTH:
@@ -57,6 +71,11 @@ def _nesting(text: str, file: str) -> None:
                                  ev.start_mark.line + 1)
         elif isinstance(ev, (yaml.MappingEndEvent, yaml.SequenceEndEvent)):
             depth -= 1
+        elif isinstance(ev, (yaml.ScalarEvent, yaml.AliasEvent)):
+            values += 1
+            if values > MAX_SPEC_VALUES:
+                raise InputError(f"more than {MAX_SPEC_VALUES} values (keys included); a spec, sweep lists included, "
+                                 "has at most that many (README, Limits)", "", file, ev.start_mark.line + 1)
 
 
 def line_map(node: yaml.Node, path: tuple = (), out: LineMap | None = None, seen: set | None = None) -> LineMap:
@@ -104,12 +123,18 @@ def _dotted(loc: tuple) -> str:
 
 def parse_yaml(text: str, file: str) -> tuple[Any, LineMap]:
     try:
-        _nesting(text, file)
-        node = yaml.compose(text, Loader=_Loader)
-        data = yaml.load(text, Loader=_Loader)
+        _shape(text, file)
+        loader = _Loader(text)
+        try:  # composed once: the line map and the data from the same tree
+            node = loader.get_single_node()
+            data = loader.construct_document(node) if node is not None else None
+        finally:
+            loader.dispose()
     except yaml.reader.ReaderError as exc:  # a byte YAML does not allow: no mark, only a position
         line = text.count("\n", 0, exc.position) + 1
         raise InputError(f"invalid YAML: unacceptable character #x{exc.character:04x} ({exc.reason})", "", file, line) from None
+    except yaml.constructor.ConstructorError as exc:  # valid YAML, but a type no spec takes
+        raise InputError(str(exc.problem), "", file, exc.problem_mark.line + 1 if exc.problem_mark else None) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
         problem = getattr(exc, "problem", None) or str(exc).splitlines()[0]
@@ -200,6 +225,7 @@ def read(path: str | Path) -> tuple[Any, LineMap]:
     try:
         if not p.is_file():
             raise InputError("cannot read the spec: not a regular file" if p.exists() else
+                             "cannot read the spec: a symbolic link to nothing" if p.is_symlink() else
                              "cannot read the spec: no such file", "", str(path))
         if p.stat().st_size > MAX_SPEC_BYTES:
             raise InputError(f"the spec is larger than {MAX_SPEC_BYTES // 1000} kB", "", str(path))

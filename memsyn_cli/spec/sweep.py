@@ -77,7 +77,8 @@ class SweepSpec(Strict):
             raise ValueError("zip: its lists must have one length (they are taken together)")
         n = math.prod(len(v) for v in self.grid.values()) * (len(next(iter(self.zip.values()))) if self.zip else 1)
         if n > MAX_VARIANTS:
-            raise ValueError(f"grid: {n} variants; at most {MAX_VARIANTS}")
+            raise ValueError(f"{'grid' if self.grid else 'zip'}: {n} variants"
+                             f"{' (grid x zip)' if self.grid and self.zip else ''}; at most {MAX_VARIANTS}")
         return self
 
     def count(self) -> int:
