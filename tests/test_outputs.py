@@ -139,11 +139,18 @@ def test_write_file_is_atomic_and_respects_umask(tmp_path):
 
 
 @pytest.mark.parametrize("mask", [0o002, 0o022])
-def test_folders_get_the_users_umask(tmp_path, mask):
-    """tempfile.mkdtemp makes 0700 folders, which a shared CI artifact store cannot read."""
+def test_folders_get_the_users_umask(tmp_path, cli, mask):
+    """tempfile.mkdtemp makes 0700 folders, which a shared CI artifact store cannot read. In-process
+    (the umask is the process's: set here, restored after), a real synth of a spec."""
     spec = spec_file(tmp_path, "t-umask")
-    r = memsyn("synth", spec, "-o", tmp_path / "out", "--formats", "json", preexec_fn=lambda: os.umask(mask))
-    assert r.returncode == 0, r.stderr
+    old = os.umask(mask)
+    files._umask.cache_clear()
+    try:
+        code, _, err = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json", "-j", "1")
+    finally:
+        os.umask(old)
+        files._umask.cache_clear()
+    assert code == 0, err
     folder = tmp_path / "out" / "t-umask"
     assert stat.S_IMODE(folder.stat().st_mode) == 0o777 & ~mask
     assert stat.S_IMODE((folder / "design.json").stat().st_mode) == 0o666 & ~mask
@@ -152,13 +159,28 @@ def test_folders_get_the_users_umask(tmp_path, mask):
 # --------------------------------------------------------------------------- interruptions
 
 
+@pytest.fixture(scope="module")
+def first_output(tmp_path_factory):
+    """OUT with the design of t-kill, synthesised once for the module, in-process."""
+    from typer.testing import CliRunner
+
+    from memsyn_cli.cli import app
+
+    d = tmp_path_factory.mktemp("old")
+    r = CliRunner().invoke(app, ["synth", str(spec_file(d, "t-kill")), "-o", str(d / "out"), "--formats", "json", "-j", "1"])
+    assert r.exit_code == 0, r.output
+    return d / "out"
+
+
 @pytest.fixture
-def old_design(tmp_path):
-    spec = spec_file(tmp_path, "t-kill")
+def old_design(tmp_path, first_output):
+    """A copy of that OUT, and the spec changed so that it reruns (each case interrupts the rerun)."""
+    import shutil
+
     out = tmp_path / "out"
-    r = memsyn("synth", spec, "-o", out, "--formats", "json")
-    assert r.returncode == 0, r.stderr
+    shutil.copytree(first_output, out, symlinks=True)
     before = tree(out)
+    spec = tmp_path / "t-kill.yaml"
     spec.write_text(fourbar_spec("t-kill").replace("depth_um: 50", "depth_um: 40"))  # a changed spec: it reruns
     return spec, out, before
 

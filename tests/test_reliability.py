@@ -194,7 +194,8 @@ def test_the_expansion_count_is_exact(tmp_path):
 
     lib = gdstk.read_gds(str(_gds(tmp_path / "n.gds", build)))
     flat = [p for c in lib.top_level() for p in c.get_polygons(apply_repetitions=True, include_paths=True)]
-    assert drc.gds_expansion(lib) == (len(flat), sum(len(p.points) for p in flat), 7) == (17, 17 * 4 + 8 * 3, 7)
+    # by hand: SQ is placed 2 x (3 x 2 + 1) + 1 = 15 times (2 polygons, 4 + 7 vertices), MID's rectangle twice
+    assert drc.gds_expansion(lib) == (len(flat), sum(len(p.points) for p in flat), 7) == (32, 15 * 11 + 2 * 4, 7)
 
 
 @pytest.mark.parametrize("what", ["empty", "unmapped"])

@@ -111,7 +111,8 @@ def memsyn(*args, timeout: float = 60, cwd: Path | None = None, preexec_fn=None)
         pytest.fail(f"memsyn {' '.join(map(str, args))} did not finish within {timeout} s")
 
 
-HANG_TIMEOUT = 3.0  # seconds; a fixed memsyn refuses these cases at validation, well within it
+HANG_TIMEOUT = 3.0  # CPU seconds of the child; a fixed memsyn refuses these cases at validation, well within it
+WALL_TIMEOUT = 300.0  # seconds: only so that a child that sleeps cannot hold the suite for ever
 
 
 def alias_bomb_spec() -> str:
@@ -127,23 +128,41 @@ def _limit_memory():  # so that an unbounded read fails fast instead of eating t
 
 
 class Jobs:
+    """CLI runs started together; each is judged by its own CPU time (psutil: user + system, its
+    children's included), not by wall time, which start-up under a loaded machine inflates (four
+    concurrent starts at load 20 overran a 3 s wall budget unmutated)."""
+
     def __init__(self, folder: Path):
         self.folder, self.procs = folder, {}
 
     def start(self, name: str, *args, timeout: float = HANG_TIMEOUT, preexec_fn=None) -> None:
         cmd = [sys.executable, "-m", "memsyn_cli", *map(str, args)]
-        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=preexec_fn)
-        self.procs[name] = (proc, time.monotonic() + timeout, cmd)
+        out, err = (open(self.folder / f"{name}.{k}", "w+") for k in ("out", "err"))  # no pipe to fill up
+        proc = subprocess.Popen(cmd, stdout=out, stderr=err, text=True, preexec_fn=preexec_fn)
+        self.procs[name] = (proc, timeout, cmd, out, err)
 
     def result(self, name: str) -> subprocess.CompletedProcess:
-        proc, deadline, cmd = self.procs[name]
-        try:
-            out, err = proc.communicate(timeout=max(0.1, deadline - time.monotonic()))
-        except subprocess.TimeoutExpired:
-            proc.kill()
-            proc.communicate()
-            pytest.fail(f"{' '.join(cmd[2:])} did not finish in time (it hangs)")
-        return subprocess.CompletedProcess(cmd, proc.returncode, out, err)
+        import psutil
+
+        proc, budget, cmd, out, err = self.procs[name]
+        wall = time.monotonic() + WALL_TIMEOUT
+        while proc.poll() is None:
+            try:
+                t = psutil.Process(proc.pid).cpu_times()
+                used = t.user + t.system + t.children_user + t.children_system
+            except psutil.Error:  # it just ended
+                continue
+            if used > budget or time.monotonic() > wall:
+                proc.kill()
+                proc.wait()
+                pytest.fail(f"{' '.join(cmd[2:])} did not finish within {budget} s of CPU time (it hangs)")
+            time.sleep(0.05)
+        texts = []
+        for f in (out, err):
+            f.seek(0)
+            texts.append(f.read())
+            f.close()
+        return subprocess.CompletedProcess(cmd, proc.returncode, *texts)
 
 
 @pytest.fixture(scope="module", autouse=True)
@@ -159,10 +178,10 @@ def hangs(tmp_path_factory):
     if Path("/dev/zero").exists():
         jobs.start("devzero", "synth", "/dev/zero", "-o", d / "out-devzero", timeout=20, preexec_fn=_limit_memory)
     yield jobs
-    for proc, _, _ in jobs.procs.values():
+    for proc, *_ in jobs.procs.values():
         if proc.poll() is None:
             proc.kill()
-            proc.communicate()
+            proc.wait()
 
 
 def write(tmp_path: Path, text: str, name: str = "spec.yaml") -> Path:
