@@ -13,13 +13,13 @@ from typing import List, Optional
 import typer
 
 from memsyn_cli import __version__
-from memsyn_cli.errors import INTERRUPTED as _INTERRUPTED
-from memsyn_cli.errors import Terminated
 from memsyn_cli.commands import drc as drc_command
 from memsyn_cli.commands import hinge as hinge_command
 from memsyn_cli.commands import types as types_command
 from memsyn_cli.commands import validate as validate_command
 from memsyn_cli.commands import verify as verify_command
+from memsyn_cli.errors import INTERRUPTED as _INTERRUPTED
+from memsyn_cli.errors import Terminated
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, rich_markup_mode=None,
                   help="memsyn: from a YAML motion spec to a PRB linkage, flexural hinges and an RIE photomask.")

@@ -15,7 +15,6 @@ import io
 import itertools
 import json
 from dataclasses import dataclass, field
-from pathlib import Path
 from typing import Any
 
 from memsyn_cli.errors import InputError
