@@ -27,7 +27,7 @@ def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str,
     masks = set(formats) & {"dxf", "gds", "oas", "svg"}
     if design.layout is None and masks:
         return error(f"{path}: the design has no layout (its hinges did not fit); nothing to export as a mask", 1)
-    if design.layout is not None and (why := _unfit(design.layout, bool(masks))):
+    if design.layout is not None and (why := _unfit(design.layout, masks)):
         return error(f"{path}: {why[0]}", why[1])
     folder = out or path.parent
     if (why := folder_error(folder)):
@@ -41,15 +41,19 @@ def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str,
     return 0
 
 
-def _unfit(layout, masks: bool) -> tuple[str, int] | None:
-    """Why a saved layout cannot be exported, with the exit code: beyond memsyn's size limits (bad
-    input, 2), or, when a mask is asked for, polygons that fail synth's own `layout-valid` check (a
-    hand-edited design.json: gdstk would write a self-intersecting polygon silently; a failed check, 1)."""
+def _unfit(layout, masks: set) -> tuple[str, int] | None:
+    """Why a saved layout cannot be exported, with the exit code: beyond memsyn's size limits or, for
+    a GDS, its coordinate range (bad input, 2); or, when a mask is asked for, polygons that fail
+    synth's own `layout-valid` check (a hand-edited design.json: gdstk would write a
+    self-intersecting polygon silently; a failed check, 1)."""
+    from memsyn_cli.export.files import gds_range_error
     from memsyn_cli.layout import drc
     from memsyn_cli.layout.build import validity
 
     if (why := drc.size_error(*drc.layers_size(drc.layers_of_layout(layout)))):
         return f"layout: {why}", 2
+    if "gds" in masks and (err := gds_range_error(layout)):
+        return str(err), 2
     if masks and not (valid := validity(layout)).passed:
         return f"{valid.name}: {valid.detail}; no mask written", 1
     return None

@@ -37,7 +37,7 @@ from typing import Callable, Union
 
 from memsyn_cli.errors import InputError, OutputError
 from memsyn_cli.export.pictures import method_figures as _figures  # noqa: F401  (export/report.py's name for it)
-from memsyn_cli.limits import GDS_LIMIT_UM  # noqa: F401  (re-exported: layout/build.py takes it from here)
+from memsyn_cli.limits import GDS_LIMIT_UM  # (layout/build.py has taken it from here: kept importable)
 
 FORMATS = ("json", "dxf", "gds", "oas", "svg", "png", "html", "gif")  # png: the pictures, and with them motion.gif and report.html
 MARKER = ".memsyn"  # in every folder memsyn makes; its JSON says who made it and from what input
