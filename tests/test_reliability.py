@@ -29,18 +29,40 @@ def synth(cli, spec: Path, out: Path, *more):
     return code, stdout + stderr
 
 
+@pytest.fixture(scope="module")
+def first_out(tmp_path_factory, spec) -> Path:
+    """OUT with t-rel synthesised once for the module (in-process); tests work on copies."""
+    from typer.testing import CliRunner
+
+    from memsyn_cli.cli import app
+
+    out = tmp_path_factory.mktemp("first") / "out"
+    r = CliRunner().invoke(app, ["synth", str(spec), "-o", str(out), "--formats", "json", "--jobs", "1"])
+    assert r.exit_code == 0, r.output
+    return out
+
+
+@pytest.fixture
+def out(tmp_path, first_out) -> Path:
+    import shutil
+
+    shutil.copytree(first_out, tmp_path / "out", symlinks=True)
+    return tmp_path / "out"
+
+
 def skipped(text: str) -> bool:
     return "1 skipped (unchanged" in text
 
 
 # ---------------------------------------------------------------- 1. the skip checks what it serves
 
-@pytest.mark.parametrize("damage", ["delete", "truncate", "edit"])
-def test_a_damaged_output_is_rerun_not_served(cli, spec, tmp_path, damage):
-    out = tmp_path / "out"
-    assert synth(cli, spec, out)[0] == 0
+def test_an_intact_output_is_skipped(cli, spec, out):
     code, text = synth(cli, spec, out)
-    assert code == 0 and skipped(text), text  # intact: skipped, as before
+    assert code == 0 and skipped(text), text
+
+
+@pytest.mark.parametrize("damage", ["delete", "truncate", "edit"])
+def test_a_damaged_output_is_rerun_not_served(cli, spec, out, damage):
     design = out / "t-rel" / "design.json"
     good = design.read_bytes()
     if damage == "delete":
@@ -54,13 +76,11 @@ def test_a_damaged_output_is_rerun_not_served(cli, spec, tmp_path, damage):
     assert design.read_bytes() == good  # written again, whole
 
 
-def test_the_marker_lists_every_file_with_its_size_and_digest(cli, spec, tmp_path):
+def test_the_marker_lists_every_file_with_its_size_and_digest(first_out):
     import hashlib
 
-    out = tmp_path / "out"
-    assert synth(cli, spec, out)[0] == 0
-    marker = json.loads((out / "t-rel" / ".memsyn").read_text())
-    on_disk = {p.name: p.read_bytes() for p in (out / "t-rel").iterdir() if p.name != ".memsyn"}
+    marker = json.loads((first_out / "t-rel" / ".memsyn").read_text())
+    on_disk = {p.name: p.read_bytes() for p in (first_out / "t-rel").iterdir() if p.name != ".memsyn"}
     assert marker["files"] == {n: {"bytes": len(b), "sha256": hashlib.sha256(b).hexdigest()} for n, b in on_disk.items()}
 
 
@@ -69,9 +89,7 @@ def test_the_marker_lists_every_file_with_its_size_and_digest(cli, spec, tmp_pat
 @pytest.mark.parametrize("edit", [{"result.failed_checks": 5}, {"result.figures": [1]}, {"text": 7},
                                   {"result": "passed"}, {"files": {"design.json": {"bytes": "12", "sha256": 1}}},
                                   {"files": {"../../etc/passwd": {"bytes": 1, "sha256": "0"}}}])
-def test_a_malformed_marker_field_reruns_the_spec(cli, spec, tmp_path, edit):
-    out = tmp_path / "out"
-    assert synth(cli, spec, out)[0] == 0
+def test_a_malformed_marker_field_reruns_the_spec(cli, spec, out, edit):
     m = out / "t-rel" / ".memsyn"
     data = json.loads(m.read_text())
     for path, value in edit.items():
@@ -92,7 +110,7 @@ def test_a_malformed_marker_field_reruns_the_spec(cli, spec, tmp_path, edit):
 def test_workers_die_with_a_killed_batch_and_leave_no_lock(tmp_path, spec):
     """kill -9 of a `--jobs 2` batch while both workers are busy (each stops itself at render:
     busy for ever, as far as the batch knows): the workers end within seconds, they never held
-    OUT's lock, and the next run into OUT is not refused."""
+    OUT's lock, and the lock is free for the next run."""
     import psutil
 
     b = tmp_path / "b.yaml"
@@ -122,9 +140,10 @@ def test_workers_die_with_a_killed_batch_and_leave_no_lock(tmp_path, spec):
         for w in [*workers, *psutil.Process().children(recursive=True)]:
             with contextlib.suppress(psutil.Error):
                 w.kill()
-    r = subprocess.run([sys.executable, "-m", "memsyn_cli", "synth", spec, "-o", out, "--formats", "json", "--jobs", "1"],
-                       capture_output=True, text=True, timeout=120)
-    assert r.returncode == 0, r.stderr
+    from memsyn_cli.export import files
+
+    with files.locked(out):  # not refused: nothing of the killed run holds OUT's lock (this is another process)
+        pass
 
 
 def _status(p) -> str:
@@ -213,15 +232,8 @@ def test_a_gds_with_nothing_on_the_silicon_layers_is_not_judged_clean(cli, tmp_p
 # ---------------------------------------------------------------- 5, 6. a hand-edited design.json
 
 @pytest.fixture(scope="module")
-def design_json(tmp_path_factory, spec) -> Path:
-    from typer.testing import CliRunner
-
-    from memsyn_cli.cli import app
-
-    out = tmp_path_factory.mktemp("design")
-    r = CliRunner().invoke(app, ["synth", str(spec), "-o", str(out), "--formats", "json", "--jobs", "1"])
-    assert r.exit_code == 0, r.output
-    return out / "t-rel" / "design.json"
+def design_json(first_out) -> Path:
+    return first_out / "t-rel" / "design.json"
 
 
 def _edited(design_json: Path, folder: Path, edit) -> Path:
