@@ -104,7 +104,9 @@ def discover_named(paths: Iterable[Path]) -> list[tuple[Path, bool]]:
     """`discover`, with whether each file was named on the command line (not found in a folder)."""
     found, seen = [], set()
     for p in map(Path, paths):
-        files = (sorted(f for f in p.rglob("*") if f.suffix in (".yaml", ".yml") and f.is_file()
+        # every *.yaml that is not a folder: a symbolic link to nothing or to a device is named in an
+        # error (loader.read), not skipped silently
+        files = (sorted(f for f in p.rglob("*") if f.suffix in (".yaml", ".yml") and not f.is_dir()
                         and not any(part.startswith(".") for part in f.relative_to(p).parts))
                  if p.is_dir() else [p])
         for f in files:
@@ -120,6 +122,8 @@ def other_kind(f: Path, kind: str) -> str | None:
     keys say so): a folder of specs may hold both kinds, as specs/ and specs/hinges/ do."""
     import re
 
+    if not f.is_file():  # a FIFO would block; loading it names the problem
+        return None
     try:
         with open(f, encoding="utf-8", errors="replace") as fh:
             keys = set(re.findall(r"^([A-Za-z_]+)\s*:", fh.read(200_000), re.M))
@@ -227,9 +231,13 @@ def warm(kind: str) -> None:
 # --------------------------------------------------------------------------- runners
 
 
-def _worker(conn) -> None:
+def _worker(conn, parent: int, inherited: tuple[int, ...]) -> None:
     import signal
 
+    _die_with(parent)
+    for fd in inherited:  # the OUT lock: a worker that outlived its run must not keep the folder locked
+        with contextlib.suppress(OSError):
+            os.close(fd)
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent decides; it terminates us
     signal.signal(signal.SIGTERM, signal.SIG_DFL)
     while True:  # (one BLAS thread: execute() holds that limit for every task, wherever it runs)
@@ -242,15 +250,39 @@ def _worker(conn) -> None:
         conn.send(execute(task))
 
 
+def _die_with(parent: int) -> None:
+    """End this worker when the run that forked it dies, even by kill -9 (no cleanup of its own runs
+    then): on Linux the kernel sends SIGKILL (prctl PR_SET_PDEATHSIG), elsewhere a thread sees the
+    parent change (the orphan is adopted) within half a second. A parent already gone: exit now."""
+    import threading
+
+    if sys.platform.startswith("linux"):
+        import ctypes
+        import signal
+
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGKILL), 0, 0, 0)  # 1: PR_SET_PDEATHSIG
+    if os.getppid() != parent:
+        os._exit(1)
+
+    def watch():
+        while os.getppid() == parent:
+            time.sleep(0.5)
+        os._exit(1)
+
+    threading.Thread(target=watch, daemon=True).start()
+
+
 def _crash(task: Task, why: str) -> Result:
     return Result(index=task.index, name=task.name, file=task.file, group=task.group, status="crashed", code=INTERNAL,
                   message=f"{task.file}: the worker running it died ({why}); nothing of it was written",
                   sweep=task.sweep, params=task.params)
 
 
-def run_pool(tasks: list[Task], jobs: int) -> Iterator[Result]:
+def run_pool(tasks: list[Task], jobs: int, inherited: tuple[int, ...] = ()) -> Iterator[Result]:
     """Forked workers (started after `warm`, so each starts with the imports done), one task at a
-    time each; a worker that dies is reported as its task's crash and replaced."""
+    time each; a worker that dies is reported as its task's crash and replaced. Workers die with
+    this process (`_die_with`) and close the file descriptors `inherited` (the OUT lock)."""
     import multiprocessing as mp
     from multiprocessing.connection import wait
 
@@ -262,7 +294,7 @@ def run_pool(tasks: list[Task], jobs: int) -> Iterator[Result]:
 
     def start():
         parent, child = ctx.Pipe()
-        p = ctx.Process(target=_worker, args=(child,), daemon=True)
+        p = ctx.Process(target=_worker, args=(child, os.getpid(), inherited), daemon=True)
         p.start()
         child.close()
         procs.append(p)
@@ -513,19 +545,27 @@ def _refusal(task: Task, message: str) -> Result:
                   message=str(err), sweep=task.sweep, params=task.params)
 
 
-def _stored(task: Task, marker: dict) -> Result | None:
-    rec = marker.get("result")
+def _stored(task: Task, folder: Path, marker: dict) -> Result | None:
+    """The result a folder's marker records, if it is this task's (same input hash) and every file
+    the marker lists is there unchanged (size and SHA-256); else None: the task is run again. A
+    marker that is malformed (hand-edited, another tool's) is no record: run again, not a crash."""
+    from memsyn_cli.digest import intact
+
+    rec, text = marker.get("result"), marker.get("text", "")
     if marker.get("input_hash") != task.input_hash or not isinstance(rec, dict) or rec.get("status") not in ("passed", "failed"):
         return None
+    checks, figures = rec.get("failed_checks") or [], rec.get("figures") or {}
+    if not (isinstance(checks, list) and all(isinstance(c, str) for c in checks) and isinstance(figures, dict)
+            and isinstance(text, str) and intact(folder, marker.get("files"))):
+        return None
     return Result(index=task.index, name=task.name, file=task.file, group=task.group, status=rec["status"],
-                  code=STATUS_CODE[rec["status"]], failed_checks=list(rec.get("failed_checks") or []),
-                  figures=dict(rec.get("figures") or {}), time_s=0.0, skipped=True, sweep=task.sweep,
-                  params=task.params, text=str(marker.get("text", "")))
+                  code=STATUS_CODE[rec["status"]], failed_checks=list(checks), figures=dict(figures), time_s=0.0,
+                  skipped=True, sweep=task.sweep, params=task.params, text=text, folder=str(folder))
 
 
 def run(kind: str, paths, opts: Options, prepare: Callable[[Path, str, int], Prepared]) -> tuple[int, list[Result]]:
     """Run every spec under `paths`; returns the exit code (the worst) and the results."""
-    from memsyn_cli.export.files import locked
+    from memsyn_cli.export.files import locked, probe
 
     t0 = time.perf_counter()
     named = discover_named(paths)
@@ -553,13 +593,15 @@ def run(kind: str, paths, opts: Options, prepare: Callable[[Path, str, int], Pre
             sweep_of[prep.sweep.name] = prep.sweep
         tasks.extend(prep.tasks)
     with contextlib.ExitStack() as held:
+        lock = None
         if out is not None and tasks:  # one run at a time writes OUT: held from the checks to the summary
-            held.enter_context(locked(out))
-        return _run_tasks(kind, tasks, results, sweep_of, opts, t0)
+            lock = held.enter_context(locked(out))
+            probe(out)  # a read-only or full OUT: refused now, not after the synthesis
+        return _run_tasks(kind, tasks, results, sweep_of, opts, t0, () if lock is None else (lock,))
 
 
 def _run_tasks(kind: str, tasks: list[Task], results: list[Result], sweep_of: dict, opts: Options,
-               t0: float) -> tuple[int, list[Result]]:
+               t0: float, lock: tuple[int, ...] = ()) -> tuple[int, list[Result]]:
     from memsyn_cli import sweep as sweeps
     from memsyn_cli.export.files import foreign_error, marker_of, write_file, write_folder
 
@@ -585,9 +627,9 @@ def _run_tasks(kind: str, tasks: list[Task], results: list[Result], sweep_of: di
         echo.err(f"error: {r.message}")
     todo = []
     for t in runnable:
-        stored = None if opts.force or out is None else (m := marker_of(out / t.name)) and _stored(t, m)
+        stored = None if opts.force or out is None else (m := marker_of(out / t.name)) and _stored(t, out / t.name, m)
         if stored:
-            results.append(with_folder(stored, out / t.name))
+            results.append(stored)
         else:
             todo.append(t)
     echo = _Echo(len(todo), opts.quiet, is_tty())
@@ -597,7 +639,7 @@ def _run_tasks(kind: str, tasks: list[Task], results: list[Result], sweep_of: di
             stream = run_dask(todo, opts.scheduler, opts.jobs)
         elif opts.jobs > 1 and len(todo) > 1:
             warm(kind)
-            stream = run_pool(todo, opts.jobs)
+            stream = run_pool(todo, opts.jobs, lock)
         else:
             stream = run_here(todo)
         if todo:
@@ -621,8 +663,12 @@ def _run_tasks(kind: str, tasks: list[Task], results: list[Result], sweep_of: di
         mine = sorted((r for r in results if r.sweep == name), key=lambda r: r.index)
         rec, writers = sweeps.report(sw, mine)
         sweep_records.append(rec)
-        relabel, verdict = sweeps.verdict(sw, rec, mine)
-        results = [relabel.get(r.index, r) if r.sweep == name else r for r in results] + ([verdict] if verdict else [])
+        relabel, failure = sweeps.verdict(sw, rec, mine)
+        results = [relabel.get(r.index, r) if r.sweep == name else r for r in results]
+        if failure:  # the sweep's own result, after its last variant
+            results.append(Result(index=max((r.index for r in mine), default=0), name=name, file=sw.file,
+                                  group=str(Path(sw.file).parent), status="failed", code=1, message=failure,
+                                  failed_checks=[failure], sweep=name))
         if out is not None:
             try:
                 write_folder(out, name, writers, {"sweep": True}, lock=False)
@@ -647,9 +693,13 @@ def _written(r: Result, out: Path | None, task: Task, write_folder) -> Result:
     """Write a finished task's folder here (the client), with the marker that makes it skippable."""
     if out is None or r.files is None:
         return r
+    from memsyn_cli.digest import record
+
     rec = {k: v for k, v in r.record().items() if k not in ("folder", "time_s", "skipped", "peak_rss_mb")}  # same bytes every run
+    files = {name: record(data) for name, data in sorted(r.files.items())}  # what a later skip checks is still there
     try:
-        folder = write_folder(out, r.name, r.files, {"input_hash": task.input_hash, "result": rec, "text": r.text})
+        folder = write_folder(out, r.name, r.files, {"input_hash": task.input_hash, "result": rec, "text": r.text,
+                                                     "files": files})
     except InputError as err:
         return replace(r, status="invalid", code=2, message=str(err), files=None)
     return replace(with_folder(r, folder), files=None)

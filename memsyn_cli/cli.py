@@ -18,6 +18,8 @@ from memsyn_cli.commands import hinge as hinge_command
 from memsyn_cli.commands import types as types_command
 from memsyn_cli.commands import validate as validate_command
 from memsyn_cli.commands import verify as verify_command
+from memsyn_cli.errors import INTERRUPTED as _INTERRUPTED
+from memsyn_cli.errors import Terminated
 
 app = typer.Typer(add_completion=False, no_args_is_help=True, pretty_exceptions_enable=False, rich_markup_mode=None,
                   help="memsyn: from a YAML motion spec to a PRB linkage, flexural hinges and an RIE photomask.")
@@ -83,7 +85,7 @@ def export(design: Path = typer.Argument(..., help="A design.json written by `me
 def schema(kind: str = typer.Argument("design", help="design (the `synth` spec) or hinge (the `hinge` spec).")):
     """Print the JSON Schema of a spec."""
     from memsyn_cli.commands.schema import SCHEMAS
-    from memsyn_cli.entry import schema_text
+    from memsyn_cli.cache import schema_text
 
     if kind not in SCHEMAS:
         typer.echo(f"error: unknown schema {kind!r}; choose one of {', '.join(SCHEMAS)}", err=True)
@@ -97,15 +99,6 @@ types_command.register(app)
 validate_command.register(app)
 drc_command.register(app)
 verify_command.register(app)
-
-
-class Terminated(KeyboardInterrupt):
-    """SIGTERM (CI timeouts, `kill`): unwinds like Ctrl-C, so every temporary file is removed on the
-    way (and `except Exception` does not catch it), but the exit code is 128 + 15 = 143 as the
-    convention has it (Ctrl-C: 128 + 2 = 130)."""
-
-
-_INTERRUPTED = "error: interrupted; the outputs written before are intact, nothing is half-written"
 
 
 def main() -> None:

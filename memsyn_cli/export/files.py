@@ -36,14 +36,13 @@ from pathlib import Path
 from typing import Callable, Union
 
 from memsyn_cli.errors import InputError, OutputError
+from memsyn_cli.export.pictures import method_figures as _figures  # noqa: F401  (export/report.py's name for it)
+from memsyn_cli.limits import GDS_LIMIT_UM  # (layout/build.py has taken it from here: kept importable)
 
 FORMATS = ("json", "dxf", "gds", "oas", "svg", "png", "html", "gif")  # png: the pictures, and with them motion.gif and report.html
 MARKER = ".memsyn"  # in every folder memsyn makes; its JSON says who made it and from what input
 Writer = Union[bytes, Callable[[Path], None]]  # the file's bytes, or a function that writes it at a path
 Writers = dict[str, Writer]
-# GDSII coordinates are signed 32-bit integers of the database unit (1 nm here): ±2147483647 nm
-GDS_DB_UNIT_UM = 1e-3
-GDS_LIMIT_UM = (2**31 - 1) * GDS_DB_UNIT_UM
 # files memsyn has always written: a folder holding only these (and a design.json or hinge.json) is
 # one an earlier memsyn made before it wrote markers
 _LEGACY = re.compile(r"(design\.json|hinge\.json|mask\.(dxf|gds|oas|svg|lyp)|manifest\.json|report\.html|motion\.gif|[A-Za-z0-9_-]+\.png)")
@@ -66,7 +65,7 @@ def file_mode() -> int:
 
 def _test_signal(point: str) -> None:
     """For the tests of interrupted runs only: MEMSYN_TEST_SIGNAL=<point>:<SIGNAL> makes this
-    process send itself SIGNAL at `point` (render, staged, between-renames)."""
+    process send itself SIGNAL at `point` (start, render, staged, between-renames)."""
     at = os.environ.get("MEMSYN_TEST_SIGNAL", "")
     if at.partition(":")[0] == point:
         os.kill(os.getpid(), getattr(signal, "SIG" + at.partition(":")[2]))
@@ -130,10 +129,21 @@ def _holder(folder: Path) -> str:
             for line in fh:
                 f = line.split()
                 if len(f) > 5 and f[1] == "FLOCK" and f[5] == key and f[4] != str(os.getpid()):
-                    return f"pid {f[4]}"
+                    return f"pid {f[4]}" + ("" if _alive(int(f[4])) else ", which has exited: a process it forked "
+                                            "still holds the lock")
     except (OSError, ValueError):
         pass
     return "a live process"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except OSError:  # another user's process: alive
+        pass
+    return True
 
 
 @contextlib.contextmanager
@@ -141,11 +151,12 @@ def locked(folder: Path):
     """Hold the advisory lock (flock) of output folder `folder` (made if need be) for the block;
     refuse (OutputError, exit 2) while another live process holds it. The lock is on the folder
     itself, not on a file in it: nothing to leave behind, and the kernel drops it when its holder
-    dies, so a killed run never leaves a stale lock. Forked workers share their parent's lock."""
+    dies, so a killed run never leaves a stale lock. Yields the lock's file descriptor: a process
+    forked in the block shares the lock until it closes its copy (batch's workers do, at once)."""
     try:
         import fcntl
     except ImportError:  # pragma: no cover - not POSIX: no lock
-        yield
+        yield None
         return
     folder = Path(folder)
     _mkdir(folder)
@@ -159,9 +170,21 @@ def locked(folder: Path):
                               "end or choose another -o") from None
         except OSError:  # a file system without flock: go on unlocked, as before locks
             pass
-        yield
+        yield fd
     finally:
         os.close(fd)  # drops the lock
+
+
+def probe(folder: Path, size: int = 1 << 16) -> None:
+    """Write and remove a small file in `folder`, so that a read-only or full output folder is an
+    OutputError (exit 2) before minutes of work whose results could not be written."""
+    with _oserror(folder):
+        fd, tmp = tempfile.mkstemp(prefix=".memsyn-probe-", dir=folder)
+        try:
+            os.write(fd, b"\0" * size)
+        finally:
+            os.close(fd)
+            os.unlink(tmp)
 
 
 # --------------------------------------------------------------------------- the marker
@@ -446,10 +469,3 @@ def write_files(design, folder: Path, formats, dxf_version: str = "R2010") -> li
 
 def write_design_folder(design, out: Path, formats, marker: dict | None = None) -> Path:
     return write_folder(out, design.name, design_writers(design, formats), marker)
-
-
-def _figures(design) -> dict[str, str]:
-    from memsyn_cli.kinematics import METHODS, method_module
-
-    method = design.kinematics.get("method")
-    return getattr(method_module(method), "FIGURES", {}) if method in METHODS else {}
