@@ -53,7 +53,7 @@ def _img(data: bytes, mime: str, alt: str) -> str:
 
 def pictures(design, folder: Path | None) -> dict[str, bytes]:
     """Every picture of the design as PNG bytes: read from `folder` when already written there, else drawn."""
-    from memsyn_cli.export.files import _figures
+    from memsyn_cli.export.pictures import method_figures as _figures
 
     targets = {}
     if design.prb is not None:

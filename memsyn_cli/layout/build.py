@@ -20,7 +20,7 @@ import shapely.affinity
 from shapely.geometry import LineString, Polygon
 
 from memsyn_cli.checks import Check, check
-from memsyn_cli.export.files import GDS_LIMIT_UM  # GDSII coordinates: 32-bit integers of the 1 nm unit
+from memsyn_cli.limits import GDS_LIMIT_UM  # GDSII coordinates: 32-bit integers of the 1 nm unit
 from memsyn_cli.hinges import geometry
 from memsyn_cli.hinges.model import Hinge
 from memsyn_cli.layout.model import LayerData, Layout, PolygonData
