@@ -132,6 +132,8 @@ class HingeParts:
     setback_um: float = 0.0  # each pad face lies this far beyond the nominal arc end (see build)
     keep_off: Polygon = Polygon()  # where no other rigid silicon may be: the trench about the beam, wider at its roots
     keep_offs: tuple = ()  # the same with ever smaller root reliefs, the last without (where a relief would cut a link)
+    beams: tuple = ()  # each flexible beam (a multi-beam hinge has several; `beam` is their union)
+    drawn_beams: tuple = ()  # each beam as drawn (`drawn_beam` is their union)
 
 
 def frame(h: Hinge):
@@ -234,19 +236,32 @@ def _fillet(O, r_edge: float, t: np.ndarray, phi_face: float, into: float, radiu
     return shapely.make_valid(Polygon(np.vstack([C, edge, T, arc[1:-1], F])))
 
 
-def build(h: Hinge, required_rotation_rad: float, tol: float, fillet_um: float = 0.0) -> HingeParts:
-    """The hinge's parts. With `fillet_um`, the beam's roots get fillets of that radius (build.py adds
-    them) and each pad face moves out along the arc by the flexible length those fillets take
-    (fillet_shortening), so the drawn beam keeps the nominal arc's bending compliance and, the two
-    ends alike, its centre of elastic weights."""
-    J, O, t, n, alpha, phi_a, phi_b = frame(h)
-    R, w, g = h.beam.radius_um, h.beam.width_um, h.gap_um
-    rp, ts, wp = h.pin_radius_um, h.socket_thickness_um, h.pad_width_um
-    s = math.copysign(1.0, h.beam.sweep_deg)
+@dataclass(frozen=True)
+class BeamParts:
+    """One arc beam with its two pads: the flexible beam (face to face), the beam as drawn (reaching into
+    the pads), its root stubs and fillets, the pads, where each pad's bar joins it, the pad faces'
+    centres, the fillets' circle centres and the core (the beam less its end regions)."""
+    beam: Polygon
+    drawn_beam: Polygon
+    stubs: tuple[Polygon, Polygon]
+    fillets: tuple[Polygon, Polygon]
+    pads: tuple[Polygon, Polygon]
+    attach: tuple[np.ndarray, np.ndarray]
+    faces: tuple[np.ndarray, np.ndarray]
+    centres: tuple
+    core: Polygon
+
+
+def beam_parts(b, g: float, wp: float, tol: float, fillet_um: float = 0.0) -> BeamParts:
+    """The parts of one beam (an ArcBeam) whose pads are wp wide and reach g + wp beyond its ends."""
+    O, R, w = np.asarray(b.center_um, float), b.radius_um, b.width_um
+    phi_a = math.radians(b.start_deg)
+    phi_b = phi_a + math.radians(b.sweep_deg)
+    s = math.copysign(1.0, b.sweep_deg)
     setback = fillet_shortening(fillet_um, w)
     overlap = min(wp, g + wp) / 2  # how far the drawn beam reaches into each pad
-    beam, drawn_beam, (stub_a, stub_b), grid = _beam_polygons(O, R, w, phi_a, phi_b, s, setback, overlap,
-                                                              w + STUB * fillet_um, fillet_um, tol)
+    beam, drawn_beam, stubs, grid = _beam_polygons(O, R, w, phi_a, phi_b, s, setback, overlap,
+                                                   w + STUB * fillet_um, fillet_um, tol)
     phi_a, phi_b = phi_a - s * setback / R, phi_b + s * setback / R  # the pad faces
     pad_len = g + wp
     # the pad face leaves room beside each fillet for the pad's own rounded corner
@@ -254,23 +269,62 @@ def build(h: Hinge, required_rotation_rad: float, tol: float, fillet_um: float =
     # backward tangent at the start end, forward tangent past the other end
     pad_a, att_a = _pad(O, R, w, w_face, phi_a, s * np.array([math.sin(phi_a), -math.cos(phi_a)]), pad_len, wp)
     pad_b, att_b = _pad(O, R, w, w_face, phi_b, s * np.array([-math.sin(phi_b), math.cos(phi_b)]), pad_len, wp)
-    fillets = [shapely.union_all([_fillet(O, R + side * w / 2, grid, phi, into, fillet_um, side > 0, tol) for side in (1, -1)])
-               if fillet_um > 0 else Polygon() for phi, into in ((phi_a, s), (phi_b, -s))]
-    faces = [O + R * np.array([math.cos(p), math.sin(p)]) for p in (phi_a, phi_b)]
-    keep_off = plain = grow(shapely.union_all([beam, *fillets]), g, tol)
-    if fillet_um > 0:
-        # Reliefs: a trench that ends against a root (between the beam and a bar passing by) would
-        # end in two roundings that do not fit in one trench width (layout.build.radii); a disc
-        # about each fillet's centre, a trench beyond the fillet, makes that end one wide arc
-        # concentric with the fillet.
-        centres = [fillet_centre(O, R + side * w / 2, phi, into, fillet_um, side > 0)
-                   for phi, into in ((phi_a, s), (phi_b, -s)) for side in (1, -1)]
-        variants = [shapely.union_all([plain, *(grow(shapely.Point(c), fillet_um + f * g, tol) for c in centres if c is not None)])
-                    for f in RELIEFS]
-        keep_off = variants[0]
-    else:
-        variants = []
-    variants.append(plain)
+    ends = ((phi_a, s), (phi_b, -s))
+    fillets = tuple(shapely.union_all([_fillet(O, R + side * w / 2, grid, phi, into, fillet_um, side > 0, tol) for side in (1, -1)])
+                    if fillet_um > 0 else Polygon() for phi, into in ends)
+    faces = tuple(O + R * np.array([math.cos(p), math.sin(p)]) for p in (phi_a, phi_b))
+    centres = tuple(c for phi, into in ends for side in (1, -1) if fillet_um > 0 and
+                    (c := fillet_centre(O, R + side * w / 2, phi, into, fillet_um, side > 0)) is not None)
+    end = (g + wp) / R  # pads reach this far (rad) along the beam from each end
+    lo_b, hi_b = min(phi_a, phi_b) + end, max(phi_a, phi_b) - end
+    core = annular_sector(O, R - w / 2, R + w / 2, lo_b, hi_b, tol) if hi_b > lo_b else Polygon()
+    return BeamParts(beam, drawn_beam, stubs, fillets, (pad_a, pad_b), (att_a, att_b), faces, centres, core)
+
+
+def _keep_offs(parts: list[BeamParts], g: float, tol: float, fillet_um: float) -> list:
+    """Where no other rigid silicon may be: the trench about the beams and their fillets; with fillets,
+    variants with ever smaller root reliefs, the last without. Reliefs: a trench that ends against a
+    root (between the beam and a bar passing by) would end in two roundings that do not fit in one
+    trench width (layout.build.radii); a disc about each fillet's centre, a trench beyond the fillet,
+    makes that end one wide arc concentric with the fillet."""
+    plain = grow(shapely.union_all([q for p in parts for q in (p.beam, *p.fillets)]), g, tol)
+    centres = [c for p in parts for c in p.centres]
+    variants = [shapely.union_all([plain, *(grow(shapely.Point(c), fillet_um + f * g, tol) for c in centres)])
+                for f in RELIEFS] if fillet_um > 0 else []
+    return variants + [plain]
+
+
+def _rigid(raw, pads, variants) -> Polygon:
+    """A rigid part less the widest trench variant that leaves it in one piece, its pads kept."""
+    for k in variants:
+        part = raw.difference(k).union(shapely.union_all(pads))
+        if pieces(part) == 1:
+            break
+    return part
+
+
+def _collisions(pin, sock, J, required_rotation_rad: float) -> list[str]:
+    out = []
+    for sign in (1, -1):  # the socket link turns about J relative to the pin link
+        turned = shapely.affinity.rotate(sock, sign * required_rotation_rad, origin=tuple(J), use_radians=True)
+        if turned.intersects(pin) and turned.intersection(pin).area > 1e-9:
+            out.append(f"the profiles collide when the joint turns {'+' if sign > 0 else '-'}"
+                       f"{math.degrees(required_rotation_rad):.1f}°")
+    return out
+
+
+def build(h: Hinge, required_rotation_rad: float, tol: float, fillet_um: float = 0.0) -> HingeParts:
+    """The hinge's parts. With `fillet_um`, the beam's roots get fillets of that radius (build.py adds
+    them) and each pad face moves out along the arc by the flexible length those fillets take
+    (fillet_shortening), so the drawn beam keeps the nominal arc's bending compliance and, the two
+    ends alike, its centre of elastic weights."""
+    if h.type == "multi-beam":
+        return _build_leaves(h, required_rotation_rad, tol, fillet_um)
+    J = np.asarray(h.joint_xy_um, float)
+    g, rp, ts, wp = h.gap_um, h.pin_radius_um, h.socket_thickness_um, h.pad_width_um
+    bp = beam_parts(h.beam, g, wp, tol, fillet_um)
+    (pad_a, pad_b), (att_a, att_b) = bp.pads, bp.attach
+    variants = _keep_offs([bp], g, tol, fillet_um)
 
     # Each arm runs from the joint to an elbow on the line through the two pads' far ends, then
     # along that line to its pad: that line keeps the trench from the beam, and the elbows sit
@@ -279,11 +333,7 @@ def build(h: Hinge, required_rotation_rad: float, tol: float, fillet_um: float =
     arm_half = min(rp, wp) / 2  # the pin arm is half as wide as the pin, to leave the profile room to turn
     arm_a = shapely.union(shapely.convex_hull(shapely.union(disc(J, arm_half, tol), disc(elbow_a, wp / 2, tol))),
                           _bar(elbow_a, att_a, wp, tol))
-    raw_pin = shapely.union_all([disc(J, rp, tol), arm_a])
-    for k in variants:  # the widest relief that does not cut the arm off its pad
-        pin = raw_pin.difference(k).union(pad_a)
-        if pieces(pin) == 1:
-            break
+    pin = _rigid(shapely.union_all([disc(J, rp, tol), arm_a]), [pad_a], variants)
     defects = []
     room = pieces(pin) != 1 or not pin.contains(shapely.Point(J))
     if room:
@@ -305,10 +355,7 @@ def build(h: Hinge, required_rotation_rad: float, tol: float, fillet_um: float =
     if hi <= lo:
         defects.append(f"no room for the concave profile: the window for ±{math.degrees(required_rotation_rad):.1f}° takes the whole circle")
     raw_sock = shapely.union_all([socket, arm_b])
-    for k in variants:
-        sock = raw_sock.difference(k).difference(grow(pin, g, tol)).union(pad_b)
-        if pieces(sock) == 1:
-            break
+    sock = _rigid(raw_sock.difference(grow(pin, g, tol)), [pad_b], variants)
     if pieces(sock) != 1:
         room = True
         defects.append("the concave profile is cut off from its pad by the trench around the beam or the pin")
@@ -316,20 +363,52 @@ def build(h: Hinge, required_rotation_rad: float, tol: float, fillet_um: float =
         room = True
         defects.append("the concave profile lost more than 10 % of its area to the trenches: too little room inside the beam")
     pin, sock = largest_piece(pin), largest_piece(sock)
-    for sign in (1, -1):  # the socket link turns about J relative to the pin link
-        turned = shapely.affinity.rotate(sock, sign * required_rotation_rad, origin=tuple(J), use_radians=True)
-        if turned.intersects(pin) and turned.intersection(pin).area > 1e-9:
-            defects.append(f"the profiles collide when the joint turns {'+' if sign > 0 else '-'}"
-                           f"{math.degrees(required_rotation_rad):.1f}°")
-    end = (g + wp) / R  # pads reach this far (rad) along the beam from each end
-    lo_b, hi_b = min(phi_a, phi_b) + end, max(phi_a, phi_b) - end
-    core = annular_sector(O, R - w / 2, R + w / 2, lo_b, hi_b, tol) if hi_b > lo_b else Polygon()
+    defects += _collisions(pin, sock, J, required_rotation_rad)
     roots = tuple(Root(link, stub, tuple(face), fil) for link, stub, face, fil in
-                  zip(h.beam_link, (stub_a, stub_b), faces, fillets))
-    return HingeParts(beam=beam, pin_side=pin, socket_side=sock, core=core,
+                  zip(h.beam_link, bp.stubs, bp.faces, bp.fillets))
+    return HingeParts(beam=bp.beam, pin_side=pin, socket_side=sock, core=bp.core,
                       attach={h.pin_link: tuple(att_a), h.socket_link: tuple(att_b)}, defects=tuple(defects),
-                      needs_room=room, drawn_beam=drawn_beam, roots=roots, setback_um=setback,
-                      keep_off=keep_off, keep_offs=tuple(variants))
+                      needs_room=room, drawn_beam=bp.drawn_beam, roots=roots, setback_um=fillet_shortening(fillet_um, h.beam.width_um),
+                      keep_off=variants[0], keep_offs=tuple(variants), beams=(bp.beam,), drawn_beams=(bp.drawn_beam,))
+
+
+def _build_leaves(h: Hinge, required_rotation_rad: float, tol: float, fillet_um: float) -> HingeParts:
+    """A multi-beam hinge (substitute.leaves): each leaf with its pads; the hub, the convex hull of the
+    inner pads and a disc at the joint, on the link at the leaves' starts; the frame, an annular
+    sector about J a trench beyond the outer faces joining the outer pads, on the other link, its
+    bar leaving from the frame's far end on the socket link's side. No conjugate profiles."""
+    J = np.asarray(h.joint_xy_um, float)
+    g, wp = h.gap_um, h.pad_width_um
+    parts = [beam_parts(b, g, wp, tol, fillet_um) for b in h.beams]
+    variants = _keep_offs(parts, g, tol, fillet_um)
+    inner = [p.pads[0] for p in parts]
+    hub = _rigid(shapely.convex_hull(shapely.union_all([*inner, disc(J, wp / 2, tol)])), inner, variants)
+    psi = [math.atan2(*(p.faces[1] - J)[::-1]) for p in parts]
+    rho = max(float(np.hypot(*(p.faces[1] - J))) for p in parts) + g
+    half = max(wp, h.beam.width_um + 2 * fillet_um + 2 * h.beam.width_um) / 2  # the pad face's half-width
+    span = (psi[-1] - psi[0] + math.pi) % (2 * math.pi) - math.pi  # from the first leaf to the last, the short way
+    s = math.copysign(1.0, span)
+    a0, a1 = psi[0] - s * half / rho, psi[0] + span + s * (half + g + wp) / rho
+    outer = [p.pads[1] for p in parts]
+    sector = annular_sector(J, rho, rho + wp, min(a0, a1), max(a0, a1), tol)
+    frame_ = _rigid(shapely.union_all([sector, *outer]), outer, variants)
+    att_b = J + (rho + wp / 2) * np.array([math.cos(a1), math.sin(a1)])
+    defects = []
+    if pieces(hub) != 1 or not hub.contains(shapely.Point(J)):
+        defects.append("the hub cannot join the leaves' inner ends at the joint without crossing their trenches")
+    if pieces(frame_) != 1:
+        defects.append("the frame is cut off from the leaves' outer ends by their trenches")
+    hub, frame_ = largest_piece(hub), largest_piece(frame_)
+    defects += _collisions(hub, frame_, J, required_rotation_rad)
+    roots = tuple(Root(link, stub, tuple(face), fil) for p in parts for link, stub, face, fil in
+                  zip(h.beam_link, p.stubs, p.faces, p.fillets))
+    return HingeParts(beam=shapely.union_all([p.beam for p in parts]), pin_side=hub, socket_side=frame_,
+                      core=shapely.union_all([p.core for p in parts]), attach={h.pin_link: tuple(J), h.socket_link: tuple(att_b)},
+                      defects=tuple(defects), needs_room=bool(defects),
+                      drawn_beam=shapely.union_all([p.drawn_beam for p in parts]), roots=roots,
+                      setback_um=fillet_shortening(fillet_um, h.beam.width_um), keep_off=variants[0],
+                      keep_offs=tuple(variants), beams=tuple(p.beam for p in parts),
+                      drawn_beams=tuple(p.drawn_beam for p in parts))
 
 
 def largest_piece(geom) -> Polygon:

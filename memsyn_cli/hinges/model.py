@@ -25,10 +25,12 @@ class Hinge(Strict):
     pin_link: str  # carries the convex conjugate profile
     socket_link: str  # carries the concave conjugate profile
     beam: ArcBeam  # the (first) curved beam
-    type: Literal["arc", "multi-beam"] = "arc"  # arc: one curved beam; multi-beam: `beam` and `extra_beams` in parallel
+    # arc: one curved beam about the joint, with the conjugate profiles; multi-beam: `beam` and `extra_beams` in
+    # parallel (docs/hinge.md "Multi-beam hinges": a pair of near-straight leaves whose lines meet at the joint)
+    type: Literal["arc", "multi-beam"] = "arc"
     extra_beams: list[ArcBeam] = Field(default_factory=list)  # a multi-beam hinge's other beams, same two links
     joint_xy_um: Point
-    pin_radius_um: float
+    pin_radius_um: float  # 0: no conjugate profiles (a multi-beam hinge: its beams bound the joint's motion)
     socket_thickness_um: float
     pad_width_um: float  # width of the rigid pads and arms that join the beam and profiles to their links
     gap_um: float
@@ -44,6 +46,11 @@ class Hinge(Strict):
     peak_stress_MPa_at_required: float
     drift_um: float  # |exact finite-rotation pole at the required range - elastic centre| (seed §2.1)
     pole_um: Point  # that pole
+
+    @property
+    def profiles(self) -> bool:
+        """Whether the hinge carries the pin/socket pair of conjugate profiles."""
+        return self.pin_radius_um > 0
 
     @property
     def beams(self) -> list[ArcBeam]:

@@ -32,7 +32,7 @@ MARKER_RADIUS_UM = 2.0
 @dataclass(frozen=True)
 class Drawn:
     bodies: dict[str, Polygon]  # link name -> rigid body
-    beams: dict[str, Polygon]  # joint name -> beam as drawn (reaching into its pads)
+    beams: dict[str, Polygon]  # beam name (its joint; a multi-beam hinge's others "<joint>.2", ...) -> beam as drawn
     checks: list[Check]
     holes: list[Polygon] = dataclasses.field(default_factory=list)  # SOI release holes (in the bodies already)
 
@@ -141,7 +141,13 @@ def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_li
     checks += _clearance(bodies, parts, by_joint, trench, tol)
     checks.append(_min_line(bodies, parts, min_line, tol))
     checks += _motion(prb, bodies)
-    return Drawn(bodies, {j: p.drawn_beam for j, p in parts.items()}, checks, holes)
+    return Drawn(bodies, {name: b for j, p in parts.items() for name, b in beam_names(j, p.drawn_beams)}, checks, holes)
+
+
+def beam_names(joint: str, beams) -> list[tuple[str, Polygon]]:
+    """A hinge's beams by name: its joint's name for the first (old layouts read the same), then
+    "<joint>.2", "<joint>.3", ... (the layout tags them "beam:<name>")."""
+    return [(joint if k == 0 else f"{joint}.{k + 1}", b) for k, b in enumerate(beams)]
 
 
 def _release(prb, bodies, parts, by_joint, process, trench, min_line, tol):
@@ -187,6 +193,12 @@ def _clearance(bodies, parts, by_joint, g, tol) -> list[Check]:
                 d = p.beam.distance(q.beam)
                 if d < worst:
                     worst, where = d, f"beam {j}–beam {k}"
+        cores = [shapely.intersection(p.core, b) for b in p.beams]  # each beam's core: its own ends meet the same pads
+        for a in range(len(cores)):
+            for b in range(a + 1, len(cores)):
+                d = cores[a].distance(cores[b])
+                if d < worst:
+                    worst, where = d, f"beams {a + 1} and {b + 1} of joint {j}"
     ok = worst >= g - 2 * tol
     return [check("trench-clearance", ok, f"narrowest gap between separate parts {worst:.2f} µm ({where}); "
                   f"process minimum trench {g:.2f} µm")]
@@ -196,7 +208,8 @@ def _min_line(bodies, parts, min_line: float, tol: float) -> Check:
     """Every body and beam survives erosion by half the minimum line in one piece (less the chord
     tolerance of the polygonised arcs on either side)."""
     r = min_line / 2 - 2 * tol - 1e-3
-    thin = [name for name, geom in [*bodies.items(), *((f"beam {j}", p.beam) for j, p in parts.items())]
+    thin = [name for name, geom in [*bodies.items(), *((f"beam {n}", b) for j, p in parts.items()
+                                                        for n, b in beam_names(j, p.beams))]
             if geometry.pieces(shapely.make_valid(geom.buffer(-r, quad_segs=4))) != 1]
     return check("min-line", not thin, f"narrower than the {min_line:g} µm minimum line somewhere: " + ", ".join(thin)
                  if thin else f"every body and beam is at least {min_line:g} µm wide")

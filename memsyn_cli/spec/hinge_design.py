@@ -19,5 +19,7 @@ class HingeDesignSpec(Strict):
     range_margin: Positive = Field(1.25, ge=1.0, le=10.0)  # required range = margin x the largest rotation the motion asks
     max_drift_fraction: Positive = 0.05  # allowed drift of the finite-rotation pole, as a fraction of the shorter link
     type: Literal["arc", "multi-beam", "auto"] = "auto"  # the hinge type; auto: the design search chooses per joint
+    # the type of named joints, over `type` (e.g. {L: multi-beam}); multi-beam: a remote-centre pair of leaves
+    joint_types: dict[str, Literal["arc", "multi-beam"]] = Field(default_factory=dict)
     contact: Literal["forbidden", "bearing"] = "forbidden"  # bearing: the pin may bear on its socket (seed §2.1)
     friction: float = Field(0.3, ge=0.0, le=2.0)  # Coulomb friction of a bearing pin on its socket
