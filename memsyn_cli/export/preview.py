@@ -182,13 +182,43 @@ def failure_marks(design, prb) -> list[tuple[str, tuple[float, float]]]:
     return out
 
 
+def _centreline(b, n: int = 60) -> np.ndarray:
+    t = np.radians(np.linspace(b.start_deg, b.start_deg + b.sweep_deg, n))
+    return np.c_[b.center_um[0] + b.radius_um * np.cos(t), b.center_um[1] + b.radius_um * np.sin(t)]
+
+
 def _hinge_arcs(design) -> list:
-    arcs = []
-    for h in design.hinges:
-        b = h.beam
-        t = np.radians(np.linspace(b.start_deg, b.start_deg + b.sweep_deg, 60))
-        arcs.append(np.c_[b.center_um[0] + b.radius_um * np.cos(t), b.center_um[1] + b.radius_um * np.sin(t)])
-    return arcs
+    return [_centreline(b) for h in design.hinges for b in h.beams]
+
+
+def _closeup(zoom, margin: float) -> tuple:
+    """The close-up's box (every beam of the hinge and its pads in view), each beam numbered, and
+    its title: the hinge's type and beams."""
+    lines = [_centreline(b) for b in zoom.beams]
+    # an arc about its centre, the leaves of a multi-beam hinge about the joint (its frame is beyond them)
+    c = np.asarray(zoom.beam.center_um if zoom.type == "arc" else zoom.joint_xy_um, float)
+    r = float(max(np.max(np.hypot(*(xy - c).T)) for xy in lines)) + zoom.beam.width_um + zoom.gap_um + 2 * zoom.pad_width_um
+    box = grow((c[0] - r, c[0] + r, c[1] - r, c[1] + r), 1.0)
+    w = f"w {zoom.beam.width_um:.1f} µm"
+    if zoom.type == "multi-beam":
+        chord = 2 * zoom.beam.radius_um * np.sin(np.radians(abs(zoom.beam.sweep_deg)) / 2)
+        head = (f"hinge {zoom.joint}: multi-beam, {len(lines)} leaves of {chord:.0f} µm, {w}\n"
+                f"({'with' if zoom.profiles else 'no'} conjugate profiles)")
+    else:
+        head = f"hinge {zoom.joint}: arc, R {zoom.beam.radius_um:.1f} µm, {w}"
+    return box, lines, (f"{head}\nneeds ±{zoom.required_range_deg:.1f}° (motion × {margin:g}), allows "
+                        f"±{zoom.allowable_range_deg:.1f}°\npole drift {zoom.drift_um:.1f} µm at the range's ends")
+
+
+def _number_beams(az, lines) -> None:
+    from matplotlib.collections import LineCollection
+
+    az.add_collection(LineCollection(lines, colors=COLOURS["beam"], linewidths=0.7, linestyles="--", zorder=3.5,
+                                     label="beam centrelines (numbered)"), autolim=False)
+    for k, xy in enumerate(lines):
+        mid = xy[len(xy) // 2]
+        az.annotate(str(k + 1), mid, xytext=(6, 6), textcoords="offset points", fontsize=9, weight="bold",
+                    color=COLOURS["beam"], annotation_clip=True)
 
 
 def _panel(ax, design, prb, groups, box, outlines, arcs, marks, closeup: bool) -> None:
@@ -289,14 +319,11 @@ def draw(design, path: Path | None = None):
     ax.set_title(f"{design.name}: {design.kinematics.get('method', '')}, scale {design.scale:g}{scaled} — {status}",
                  fontsize=10, color="k" if not failed else COLOURS["fail"])
     if az is not None:
-        r = zoom.beam.radius_um + zoom.beam.width_um + zoom.gap_um + 2 * zoom.pad_width_um
-        cx, cy = zoom.beam.center_um  # the arc's centre: the whole hinge is in view
-        zbox = grow((cx - r, cx + r, cy - r, cy + r), 1.0)
-        _panel(az, design, prb, groups, zbox, outlines, arcs, marks, closeup=True)
         margin = design.spec.get("hinges", {}).get("range_margin", 1.0)
-        az.set_title(f"hinge {zoom.joint}: R {zoom.beam.radius_um:.1f} µm, w {zoom.beam.width_um:.1f} µm\nneeds "
-                     f"±{zoom.required_range_deg:.1f}° (motion × {margin:g}), allows ±{zoom.allowable_range_deg:.1f}°",
-                     fontsize=9)
+        zbox, lines, title = _closeup(zoom, margin)
+        _number_beams(az, lines)
+        _panel(az, design, prb, groups, zbox, outlines, arcs, marks, closeup=True)
+        az.set_title(title, fontsize=9)
     if failed:
         head = "mask not drawn. " if design.layout is None and design.prb is not None else ""
         names = sorted({c.name for c in failed})

@@ -173,52 +173,63 @@ def _grid(u, v, X):
     return np.array(X(*m.p)), m.t
 
 
-def hinge_as_drawn(h, E: float, nu: float, depth: float, across: int = 3) -> tuple[LinearHinge, dict]:
-    """One hinge as memsyn draws it (memsyn_cli.hinges.geometry): the arc beam and both of its pads,
-    the pads' material elastic too (roots and all). The pin-side pad is clamped at its far end, the
-    socket-side pad's far end is rigid and loaded: stiffness and centre of elastic weights as drawn."""
-    sk = _skfem()
-    from skfem.models.elasticity import linear_elasticity
-
-    O = np.asarray(h.beam.center_um, float)
-    R, w = h.beam.radius_um, h.beam.width_um
-    a, sw = math.radians(h.beam.start_deg), math.radians(h.beam.sweep_deg)
-    b = a + sw
+def _beam_and_pads(b, wp: float, g: float, across: int):
+    """Mapped grids of one arc beam (an ArcBeam) and its two pads as memsyn draws them, and the pads'
+    (end point, direction away from the beam)."""
+    O = np.asarray(b.center_um, float)
+    R, w = b.radius_um, b.width_um
+    a, sw = math.radians(b.start_deg), math.radians(b.sweep_deg)
+    e = a + sw
     sgn = math.copysign(1.0, sw)
-    wp, g = h.pad_width_um, h.gap_um
     half, plen = max(wp, w) / 2, g + wp
     h_el = w / across
     rb = np.linspace(-w / 2, w / 2, across + 1)
     nout = max(1, int(math.ceil((half - w / 2) / h_el)))
     rho = np.unique(np.r_[np.linspace(-half, -w / 2, nout + 1), rb, np.linspace(w / 2, half, nout + 1)])
-    lo, hi = min(a, b), max(a, b)
+    lo, hi = min(a, e), max(a, e)
     along = max(8, int(math.ceil((hi - lo) * R / h_el / 2)))
     arc = _grid(np.linspace(lo, hi, along + 1), R + rb,
                 lambda t, r: (O[0] + r * np.cos(t), O[1] + r * np.sin(t)))
     tau = np.linspace(0.0, plen, max(2, int(math.ceil(plen / (2 * h_el)))) + 1)
-    pads = []
-    for phi, back in ((a, sgn * np.array([math.sin(a), -math.cos(a)])), (b, sgn * np.array([-math.sin(b), math.cos(b)]))):
-        er = np.array([math.cos(phi), math.sin(phi)])
-        end = O + R * er
-        pads.append((end, back))
-    parts = [arc] + [_grid(tau, rho, lambda t, r, e=e, bk=bk: (e[0] + r * math.cos(ph) + t * bk[0],
-                                                                e[1] + r * math.sin(ph) + t * bk[1]))
-                     for (e, bk), ph in zip(pads, (a, b))]
-    mesh = _merge(parts)
+    pads = [(O + R * np.array([math.cos(phi), math.sin(phi)]), back) for phi, back in
+            ((a, sgn * np.array([math.sin(a), -math.cos(a)])), (e, sgn * np.array([-math.sin(e), math.cos(e)])))]
+    grids = [arc] + [_grid(tau, rho, lambda t, r, p=p, bk=bk, ph=ph: (p[0] + r * math.cos(ph) + t * bk[0],
+                                                                      p[1] + r * math.sin(ph) + t * bk[1]))
+                     for (p, bk), ph in zip(pads, (a, e))]
+    return grids, pads, half, plen
+
+
+def hinge_as_drawn(h, E: float, nu: float, depth: float, across: int = 3) -> tuple[LinearHinge, dict]:
+    """One hinge as memsyn draws it (memsyn_cli.hinges.geometry): every beam of it (h.beams) and both of
+    each beam's pads, the pads' material elastic too (roots and all). The pads at the beams' starts are
+    clamped at their far ends, the pads at their ends are joined at their far ends to one rigid body,
+    loaded there: the combined stiffness and centre of elastic weights of the beams in parallel, as
+    drawn (the hub and frame that join the pads are rigid, as the beam model takes them)."""
+    sk = _skfem()
+    from skfem.models.elasticity import linear_elasticity
+
+    grids, ends = [], []
+    for b in h.beams:
+        g_, pads, half, plen = _beam_and_pads(b, h.pad_width_um, h.gap_um, across)
+        grids += g_
+        ends.append((pads, half, plen))
+    mesh = _merge(grids)
     basis = sk.Basis(mesh, sk.ElementVector(sk.ElementTriP2()))
     lam, mu = plane_stress(E, nu)
     K = sk.asm(linear_elasticity(lam, mu), basis) * depth
     ix, iy = basis.split_indices()
     loc = basis.doflocs[:, ix].T
 
-    def far(end, back):
+    def far(end, back, half, plen):
         """The pad's far edge: at plen along its direction, within its width across."""
         side = np.array([-back[1], back[0]])
         k = (np.abs((loc - end) @ back - plen) <= 1e-7 * plen) & (np.abs((loc - end) @ side) <= half * (1 + 1e-9))
         return np.c_[ix[k], iy[k]]
 
-    clamp, rigid = far(*pads[0]), far(*pads[1])
-    P = pads[1][0] + plen * pads[1][1]
+    clamp = np.vstack([far(*pads[0], half, plen) for pads, half, plen in ends])
+    rigid = np.vstack([far(*pads[1], half, plen) for pads, half, plen in ends])
+    (end, back), plen = ends[0][0][1], ends[0][2]
+    P = end + plen * back
     bm = Beam(basis, K, lam, mu, depth, clamp, rigid, basis.doflocs, basis.N)
     T, nf = _rigid_T(bm, clamp, rigid, P)
     return _hinge_of(K, T, nf, P, basis.N), {"mesh": mesh}
