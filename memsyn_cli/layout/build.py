@@ -206,11 +206,12 @@ def _clearance(bodies, parts, by_joint, g, tol) -> list[Check]:
 
 def _min_line(bodies, parts, min_line: float, tol: float) -> Check:
     """Every body and beam survives erosion by half the minimum line in one piece (less the chord
-    tolerance of the polygonised arcs on either side)."""
+    tolerance of the polygonised arcs on either side); a beam that erodes away entirely is thin too."""
     r = min_line / 2 - 2 * tol - 1e-3
+    eroded = lambda g: shapely.make_valid(g.buffer(-r, quad_segs=4))  # noqa: E731
     thin = [name for name, geom in [*bodies.items(), *((f"beam {n}", b) for j, p in parts.items()
                                                         for n, b in beam_names(j, p.beams))]
-            if geometry.pieces(shapely.make_valid(geom.buffer(-r, quad_segs=4))) != 1]
+            if (e := eroded(geom)).is_empty or geometry.pieces(e) != 1]
     return check("min-line", not thin, f"narrower than the {min_line:g} µm minimum line somewhere: " + ", ".join(thin)
                  if thin else f"every body and beam is at least {min_line:g} µm wide")
 
