@@ -44,3 +44,20 @@ CASES = [
     Case(name="mechanics.corotational_wrench_with_mesh", run=corot_semicircle_with_mesh, target_s=50e-3, repeat=10,
          note=lambda r: f"newton={sum(s.iterations for s in r.steps)}"),
 ]
+
+
+def multibeam_joint():
+    """A multi-beam hinge's mechanics as the hinge placement computes it (hinges.substitute._place_multi):
+    the leaf pair's combined centre, stiffness and strain, and its exact pole at ±17°."""
+    from memsyn_cli.hinges.substitute import leaves
+    from memsyn_cli.mechanics import parallel
+
+    arcs = leaves((0.0, 0.0), (1.0, 0.0), (0.0, 1.0), 22.0, 400.0, 3.0)
+    beams = [B.arc(a.center_um, a.radius_um, a.start_deg, a.sweep_deg, a.width_um, 50.0, MAT) for a in arcs]
+    pa = parallel.analyse(beams, (0.0, 0.0))
+    return pa, parallel.pole_drift(beams, pa.centre, 0.3)[0]
+
+
+CASES.append(Case(name="mechanics.multibeam_joint", run=multibeam_joint, target_s=0.2, repeat=5,
+                  note=lambda r: f"k/kt={r[0].rotational_stiffness / r[0].translational_stiffness[0]:.2f} µm² "
+                                 f"drift={r[1]:.2f} µm"))

@@ -84,22 +84,27 @@ def bending_per_rad(beams: list[Beam], centre, samples: int = 1025) -> tuple[flo
     return peak, stress
 
 
-def exact_pole(beams: list[Beam], centre, theta: float, elements: int = 32, steps: int = 8):
+def exact_pole(beams: list[Beam], centre, theta: float, elements: int = 32):
     """The finite-rotation pole of the second body turned by θ under a pure couple (its translation
-    free), from the co-rotational beam model; None if it does not converge."""
+    free), from the co-rotational beam model (32 elements a beam: 0.03 µm from the converged pole of a
+    400 µm leaf pair at 17°, second order); None if it does not converge. Newton from the straight
+    beams in 2 rotation steps, or 8 or 32 where that fails."""
     from memsyn_cli.mechanics import corotational as cr
     from memsyn_cli.validation import frame as fr
 
     bodies = fr.Bodies(np.asarray([centre], float))
     links = [fr.BeamLink("hinge", cr.mesh(b, elements), fr.GROUND, 0) for b in beams]
     dev = fr.Device(bodies, links, [fr.joint_rotation("turn", fr.GROUND, 0)])
-    q, lam = np.zeros(dev.nq), np.zeros(1)
-    for k in range(1, steps + 1):
-        st = dev.solve(np.array([theta * k / steps]), q, lam)
-        if st is None:
-            return None
-        q, lam = st.q, st.lam
-    return poles.finite_pole(centre, q[:2], float(q[2]))
+    for steps in (2, 8, 32):
+        q, lam = np.zeros(dev.nq), np.zeros(1)
+        for k in range(1, steps + 1):
+            st = dev.solve(np.array([theta * k / steps]), q, lam)
+            if st is None:
+                break
+            q, lam = st.q, st.lam
+        else:
+            return poles.finite_pole(centre, q[:2], float(q[2]))
+    return None
 
 
 def pole_drift(beams: list[Beam], centre, theta: float) -> tuple[float, np.ndarray]:
