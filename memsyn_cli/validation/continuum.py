@@ -412,7 +412,8 @@ def fourbar_from(prb, hinges, E: float, nu: float, depth: float, across: int = 2
     refs = [prb.joints[prb.links[n].joints[0]].xy_um for n in names]
     beams = []
     for h in hinges:
-        b = beam(h.beam.center_um, h.beam.radius_um, h.beam.width_um, math.radians(h.beam.start_deg),
-                 math.radians(h.beam.sweep_deg), E, nu, depth, across, along)
-        beams.append((b, idx.get(h.beam_link[0], -1), idx.get(h.beam_link[1], -1)))
+        for a in h.beams:  # every beam of a multi-beam hinge, each joining the same two links
+            b = beam(a.center_um, a.radius_um, a.width_um, math.radians(a.start_deg), math.radians(a.sweep_deg),
+                     E, nu, depth, across, along)
+            beams.append((b, idx.get(h.beam_link[0], -1), idx.get(h.beam_link[1], -1)))
     return Fourbar(refs, beams, idx["input"], E, nu)
