@@ -136,19 +136,6 @@ class HingeParts:
     drawn_beams: tuple = ()  # each beam as drawn (`drawn_beam` is their union)
 
 
-def frame(h: Hinge):
-    """(J, O, t, n, alpha, phi_pin_end, phi_socket_end) of a hinge record."""
-    J = np.asarray(h.joint_xy_um, float)
-    O = np.asarray(h.beam.center_um, float)
-    n = (J - O) / np.linalg.norm(J - O)
-    alpha = math.radians(abs(h.beam.sweep_deg)) / 2
-    phi_a = math.radians(h.beam.start_deg)
-    phi_b = phi_a + math.radians(h.beam.sweep_deg)
-    ea, eb = np.array([math.cos(phi_a), math.sin(phi_a)]), np.array([math.cos(phi_b), math.sin(phi_b)])
-    t = (ea - eb) / np.linalg.norm(ea - eb)
-    return J, O, t, n, alpha, phi_a, phi_b
-
-
 def _pad(O, R, w_beam, w_pad, phi, backward, length, w_bar=None) -> tuple[Polygon, np.ndarray]:
     """A rigid pad continuing the beam end at angle phi along the backward tangent; its bar (w_bar
     wide, default the pad's width) joins it at the returned point."""

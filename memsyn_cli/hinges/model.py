@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from typing import Literal
 
 from pydantic import Field
@@ -17,6 +19,11 @@ class ArcBeam(Strict):
     start_deg: float
     sweep_deg: float
     width_um: float
+
+    @property
+    def chord_um(self) -> float:
+        """Distance between the centreline's ends (a multi-beam hinge's leaf length)."""
+        return 2 * self.radius_um * math.sin(math.radians(abs(self.sweep_deg)) / 2)
 
 
 class Hinge(Strict):

@@ -302,6 +302,5 @@ def checks(hinges: list[Hinge], material: Material, prb: PrbLinkage, hspec) -> l
 
 def _what(h: Hinge) -> str:
     if h.type == "multi-beam":
-        chord = 2 * h.beam.radius_um * math.sin(math.radians(abs(h.beam.sweep_deg)) / 2)
-        return f"{len(h.beams)} leaves of {chord:.1f} µm"
+        return f"{len(h.beams)} leaves of {h.beam.chord_um:.1f} µm"
     return f"R {h.beam.radius_um:.1f} µm"
