@@ -157,6 +157,7 @@ def test_the_leaves_keep_the_centre_and_the_strain(design):
         assert math.dist(pa.centre, h.joint_xy_um) <= 1e-6
         assert pa.strain_per_rad * math.radians(h.required_range_deg) == pytest.approx(mat.strain_limit, rel=1e-6)
         chords = [np.subtract(b.end, b.start) for b in beams]
+        assert h.size_um == pytest.approx(float(np.hypot(*chords[0])), rel=1e-9)  # the leaf's length, not its arc's R
         cos = chords[0] @ chords[1] / np.linalg.norm(chords[0]) / np.linalg.norm(chords[1])
         assert math.degrees(math.acos(cos)) == pytest.approx(2 * substitute.LEAF_HALF_ANGLE_DEG, abs=0.5)
     checks = [c for c in design.checks if c.location in ("L", "M")]

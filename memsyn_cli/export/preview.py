@@ -201,7 +201,7 @@ def _closeup(zoom, margin: float) -> tuple:
     box = grow((c[0] - r, c[0] + r, c[1] - r, c[1] + r), 1.0)
     w = f"w {zoom.beam.width_um:.1f} µm"
     if zoom.type == "multi-beam":
-        head = (f"hinge {zoom.joint}: multi-beam, {len(lines)} leaves of {zoom.beam.chord_um:.0f} µm, {w}\n"
+        head = (f"hinge {zoom.joint}: multi-beam, {len(lines)} leaves of {zoom.size_um:.0f} µm, {w}\n"
                 f"({'with' if zoom.profiles else 'no'} conjugate profiles)")
     else:
         head = f"hinge {zoom.joint}: arc, R {zoom.beam.radius_um:.1f} µm, {w}"

@@ -55,6 +55,12 @@ class Hinge(Strict):
     pole_um: Point  # that pole
 
     @property
+    def size_um(self) -> float:
+        """The hinge's size: an arc's radius, a multi-beam hinge's leaf length (its leaf arcs' radii are
+        no size: a 2° arc of a 300 µm leaf has R 8600 µm)."""
+        return self.beam.chord_um if self.type == "multi-beam" else self.beam.radius_um
+
+    @property
     def profiles(self) -> bool:
         """Whether the hinge carries the pin/socket pair of conjugate profiles."""
         return self.pin_radius_um > 0

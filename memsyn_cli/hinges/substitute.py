@@ -301,6 +301,4 @@ def checks(hinges: list[Hinge], material: Material, prb: PrbLinkage, hspec) -> l
 
 
 def _what(h: Hinge) -> str:
-    if h.type == "multi-beam":
-        return f"{len(h.beams)} leaves of {h.beam.chord_um:.1f} µm"
-    return f"R {h.beam.radius_um:.1f} µm"
+    return f"{len(h.beams)} leaves of {h.size_um:.1f} µm" if h.type == "multi-beam" else f"R {h.size_um:.1f} µm"

@@ -120,7 +120,7 @@ def draw(prb: PrbLinkage, hinges: list[Hinge], tol: float, trench: float, min_li
     checks: list[Check] = []
     for j, p in parts.items():
         checks.append(check("hinge-fit", not p.defects, "; ".join(p.defects) or
-                            f"beam, profiles and trenches of joint {j} fit inside R = {by_joint[j].beam.radius_um:.1f} µm", j))
+                            f"beams, pads and trenches of joint {j} fit ({by_joint[j].type}, {by_joint[j].size_um:.1f} µm)", j))
     bodies = {}
     for name, link in prb.links.items():
         if link.virtual:
