@@ -270,3 +270,26 @@ def test_the_closeup_names_the_type_and_numbers_every_beam(design):
     az = fig.axes[1]
     assert f"hinge {h.joint}: multi-beam, 2 leaves" in az.get_title()
     assert sorted(t.get_text() for t in az.texts if t.get_text() in ("1", "2")) == ["1", "2"]
+
+
+def test_a_leaf_has_no_nanometre_edges(design):
+    """A leaf's arc is R ~10 mm: its two edges' fillet touch points fall 5-11 nm apart. Drawn as two
+    vertices, that 5 nm edge snaps on the 1 nm grid to a jog pointing anywhere, which KLayout measured
+    as an edge 9.76 µm from the pad face (the platform on RIE at 80×, a notch under the 10 µm trench).
+    Every stretch of a drawn leaf is at least 100 nm long, and each fillet meets its beam at a vertex of
+    the beam's own."""
+    from memsyn_cli.hinges import geometry
+
+    fillet = build.radii(10.0, 3.0, 0.05)[2]
+    for h in _multi(design):
+        parts = geometry.build(h, math.radians(h.required_range_deg), 0.05, fillet)
+        for b in parts.drawn_beams:
+            xy = np.asarray(b.exterior.coords)[:-1]
+            assert np.hypot(*(np.roll(xy, -1, 0) - xy).T).min() >= geometry.SHORT_STRETCH_UM
+        beam_xy = np.vstack([np.asarray(b.exterior.coords) for b in parts.drawn_beams])
+        for r in parts.roots:
+            for f in getattr(r.fillets, "geoms", [r.fillets]):
+                # the fillet's vertex on the beam edge (the touch point T) is one of the beam's vertices
+                fx = np.asarray(f.exterior.coords)
+                d = np.min(np.hypot(*(fx[:, None, :] - beam_xy[None, :, :]).transpose(2, 0, 1)), axis=1)
+                assert np.sum(d < 1e-9) >= 2  # C (the face's beam corner) and T

@@ -156,11 +156,17 @@ def _bar(a, b, width: float, tol: float) -> Polygon:
     return shapely.geometry.LineString([a, b]).buffer(width / 2, quad_segs=max(4, arc_segments(width / 2, math.pi / 2, tol)))
 
 
+SHORT_STRETCH_UM = 0.1  # a beam edge's stretch this short between two given angles is one chord
+
+
 def _angles(bounds: list[float], radius: float, tol: float) -> np.ndarray:
-    """One angular grid through every given angle, each stretch fine enough for tol."""
+    """One angular grid through every given angle, each stretch fine enough for tol. A stretch of a few
+    nanometres (a 2° leaf of R ~10 mm has its fillets' touch points on its two edges 5-11 nm apart) is one
+    chord: four chords of a nanometre each snap to jogs on the 1 nm grid, and a jog, pointing anywhere,
+    reads to KLayout as an edge a trench from the pad face."""
     out = [np.array([bounds[0]])]
     for a0, a1 in zip(bounds, bounds[1:]):
-        n = arc_segments(radius, a1 - a0, tol)
+        n = 1 if radius * abs(a1 - a0) < SHORT_STRETCH_UM else arc_segments(radius, a1 - a0, tol)
         out.append(np.linspace(a0, a1, n + 1)[1:])
     return np.concatenate(out)
 
@@ -173,6 +179,8 @@ def _beam_polygons(O, R, w, phi_a, phi_b, s, setback, overlap, stub, fillet, tol
     a = [phi_a - s * (d_set + d_ov), phi_a - s * d_set, phi_a - s * d_set + s * d_st,
          phi_b + s * d_set - s * d_st, phi_b + s * d_set, phi_b + s * (d_set + d_ov)]
     touch = [math.asin(fillet / (R + w / 2 + fillet)), math.asin(fillet / (R - w / 2 - fillet))] if fillet > 0 else []
+    if touch and R * abs(touch[1] - touch[0]) < SHORT_STRETCH_UM:  # a huge R: both edges' touch points at one angle
+        touch = [sum(touch) / 2]  # (_fillet takes the grid's angle)
     extra = [a[1] + s * d for d in touch] + [a[4] - s * d for d in touch]
     t = _angles(sorted(a + extra), R + w / 2, tol)
     idx = [int(np.argmin(abs(t - v))) for v in a]
@@ -209,13 +217,17 @@ def _fillet(O, r_edge: float, t: np.ndarray, phi_face: float, into: float, radiu
     d = math.asin(radius / rho)
     e = lambda a: np.array([math.cos(a), math.sin(a)])  # noqa: E731
     P = O + rho * e(phi_face + into * d)
-    C, T, F = O + r_edge * e(phi_face), O + r_edge * e(phi_face + into * d), O + math.sqrt(rho ** 2 - radius ** 2) * e(phi_face)
-    lo, hi = sorted((phi_face, phi_face + into * d))
+    a_touch = phi_face + into * d
+    near = t[int(np.argmin(np.abs(t - a_touch)))]
+    if r_edge * abs(near - a_touch) < SHORT_STRETCH_UM:  # the grid's angle (_beam_polygons may merge the two edges')
+        a_touch = float(near)
+    C, T, F = O + r_edge * e(phi_face), O + r_edge * e(a_touch), O + math.sqrt(rho ** 2 - radius ** 2) * e(phi_face)
+    lo, hi = sorted((phi_face, a_touch))
     between = t[(t > lo + 1e-12) & (t < hi - 1e-12)]  # T's own angle is on the grid: the last of them
     if into < 0:
         between = between[::-1]
     edge = O + r_edge * np.c_[np.cos(between), np.sin(between)]
-    if len(between) and abs(between[-1] - (phi_face + into * d)) < 1e-9:
+    if len(between) and abs(between[-1] - a_touch) < 1e-9:
         edge = edge[:-1]  # T itself follows
     a_t, a_f = math.atan2(*(T - P)[::-1]), math.atan2(*(F - P)[::-1])
     sweep = (a_f - a_t + math.pi) % (2 * math.pi) - math.pi  # the short way round, past C's side
