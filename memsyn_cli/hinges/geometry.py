@@ -10,6 +10,10 @@ Around the joint J, with t pointing to the pin link's side and n to the beam's s
   arm to the pad at the beam's other end.
 Everything rigid keeps the trench g from the flexible beam. Pads continue the beam's ends along
 their tangents, so the flexible length is exactly the drawn arc.
+
+A multi-beam hinge (hinges.substitute.leaves) is drawn by `_build_leaves`: each leaf with its pads
+(`beam_parts`, as the arc's beam), a hub joining the inner pads at J and a frame joining the outer
+ones; no conjugate profiles.
 """
 
 from __future__ import annotations
@@ -156,17 +160,14 @@ def _bar(a, b, width: float, tol: float) -> Polygon:
     return shapely.geometry.LineString([a, b]).buffer(width / 2, quad_segs=max(4, arc_segments(width / 2, math.pi / 2, tol)))
 
 
-SHORT_STRETCH_UM = 0.1  # a beam edge's stretch this short between two given angles is one chord
+SHORT_STRETCH_UM = 0.1  # two fillet touch points nearer than this on a beam's two edges share one angle
 
 
 def _angles(bounds: list[float], radius: float, tol: float) -> np.ndarray:
-    """One angular grid through every given angle, each stretch fine enough for tol. A stretch of a few
-    nanometres (a 2° leaf of R ~10 mm has its fillets' touch points on its two edges 5-11 nm apart) is one
-    chord: four chords of a nanometre each snap to jogs on the 1 nm grid, and a jog, pointing anywhere,
-    reads to KLayout as an edge a trench from the pad face."""
+    """One angular grid through every given angle, each stretch fine enough for tol."""
     out = [np.array([bounds[0]])]
     for a0, a1 in zip(bounds, bounds[1:]):
-        n = 1 if radius * abs(a1 - a0) < SHORT_STRETCH_UM else arc_segments(radius, a1 - a0, tol)
+        n = arc_segments(radius, a1 - a0, tol)
         out.append(np.linspace(a0, a1, n + 1)[1:])
     return np.concatenate(out)
 
@@ -179,8 +180,12 @@ def _beam_polygons(O, R, w, phi_a, phi_b, s, setback, overlap, stub, fillet, tol
     a = [phi_a - s * (d_set + d_ov), phi_a - s * d_set, phi_a - s * d_set + s * d_st,
          phi_b + s * d_set - s * d_st, phi_b + s * d_set, phi_b + s * (d_set + d_ov)]
     touch = [math.asin(fillet / (R + w / 2 + fillet)), math.asin(fillet / (R - w / 2 - fillet))] if fillet > 0 else []
-    if touch and R * abs(touch[1] - touch[0]) < SHORT_STRETCH_UM:  # a huge R: both edges' touch points at one angle
-        touch = [sum(touch) / 2]  # (_fillet takes the grid's angle)
+    if touch and R * abs(touch[1] - touch[0]) < SHORT_STRETCH_UM:
+        # A huge R (a 2° leaf of R ~10 mm): the two edges' touch points fall 5-11 nm apart, a stretch that
+        # arc_segments cuts in four; its nanometre chords snap to jogs on the 1 nm grid, and a jog, pointing
+        # anywhere, reads to KLayout as an edge a trench from the pad face. One angle for both (_fillet
+        # takes the grid's): the tangency moves by under 50 nm on a fillet of several µm.
+        touch = [sum(touch) / 2]
     extra = [a[1] + s * d for d in touch] + [a[4] - s * d for d in touch]
     t = _angles(sorted(a + extra), R + w / 2, tol)
     idx = [int(np.argmin(abs(t - v))) for v in a]
