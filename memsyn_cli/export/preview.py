@@ -192,8 +192,8 @@ def _hinge_arcs(design) -> list:
 
 
 def _closeup(zoom, margin: float) -> tuple:
-    """The close-up's box (every beam of the hinge and its pads in view), each beam numbered, and
-    its title: the hinge's type and beams."""
+    """The close-up's box (every beam of the hinge and its pads in view), every beam's centreline, and
+    the title: the hinge's type, its beams, its range and drift."""
     lines = [_centreline(b) for b in zoom.beams]
     # an arc about its centre, the leaves of a multi-beam hinge about the joint (its frame is beyond them)
     c = np.asarray(zoom.beam.center_um if zoom.type == "arc" else zoom.joint_xy_um, float)
