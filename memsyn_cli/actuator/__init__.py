@@ -7,7 +7,7 @@ API (pure functions of stage results):
     sized = actuator.size(aspec, validation, hinges, prb, process, material)
     sized.record        # memsyn_cli.actuator.model.Actuator (design.json `actuator`)
     sized.checks        # actuator-load, -side-instability, -pull-in, -isolation
-    drawn = actuator.draw(sized.record, drawn_layout, prb, hinges, spec)   # rotary comb on the mask
+    record, layout, checks = actuator.draw(sized.record, layout, prb, hinges, spec)   # the rotary comb drawn
 
 One module per kind, looked up in KINDS (as kinematics.METHODS): each has
 `size(ctx: Context, load: Load) -> (Actuator fields, checks)`. Drawing (memsyn_cli.actuator.drawing)
@@ -150,9 +150,10 @@ def size(aspec, validation, hinges, prb, process, material) -> Sized:
 
 def draw(record: Actuator, layout, prb, hinges, spec):
     """The actuator's polygons added to the drawn layout (before memsyn_cli.layout.frame.complete):
-    returns (layout, checks). Only the rotary comb is drawn; the other kinds return the layout as is."""
+    returns (record with its placement, layout, checks). Only the rotary comb is drawn; the other kinds
+    return the layout as is."""
     if record.kind != "rotary-comb":
-        return layout, [check("actuator-drawn", True, f"{record.kind}: sized, not drawn (only the rotary comb is)")]
+        return record, layout, [check("actuator-drawn", True, f"{record.kind}: sized, not drawn (only the rotary comb is)")]
     from memsyn_cli.actuator import drawing
 
     return drawing.place(record, layout, prb, hinges, spec)

@@ -30,6 +30,10 @@ DEFAULT_LAYERS: dict[str, LayerInfo] = {
     "marker": LayerInfo(10, 0, "markers of the path points (documentation, not printed)", "#2ca02c", "I0"),
     "drc": LayerInfo(11, 0, "DRC violation markers (documentation, not printed)", "#ff00ff", "I0"),
     "die": LayerInfo(20, 0, "die outline (documentation and dicing, not printed)", "#1f77b4", "I0"),
+    "actuator": LayerInfo(30, 0, "the actuator's silicon (rotor and stators, also on device; stators on anchor): "
+                          "for review, not printed separately", "#17becf", "I5"),
+    "pad": LayerInfo(31, 0, "bond pads, one per net (rotor, each stator): the metal mask, printed on its own",
+                     "#bcbd22", "I1"),
     "text": LayerInfo(21, 0, "design name and memsyn version as polygon text (also on etch, so it prints)",
                       "#9467bd", "I1"),
 }
