@@ -8,6 +8,7 @@ API (pure functions of stage results):
     sized.record        # memsyn_cli.actuator.model.Actuator (design.json `actuator`)
     sized.checks        # actuator-load, -side-instability, -pull-in, -isolation
     record, layout, checks = actuator.draw(sized.record, layout, prb, hinges, spec)   # the rotary comb drawn
+    out = actuator.attach(aspec, spec, material, prb, hinges, validation, layout)    # both: the pipeline's step
 
 One module per kind, looked up in KINDS (as kinematics.METHODS): each has
 `size(ctx: Context, load: Load) -> (Actuator fields, checks)`. Drawing (memsyn_cli.actuator.drawing)
@@ -157,3 +158,22 @@ def draw(record: Actuator, layout, prb, hinges, spec):
     from memsyn_cli.actuator import drawing
 
     return drawing.place(record, layout, prb, hinges, spec)
+
+
+@dataclass(frozen=True)
+class Outcome:
+    record: Actuator
+    layout: object  # memsyn_cli.layout.model.Layout, with the comb when it is drawn
+    checks: list[Check]
+
+
+def attach(aspec, spec, material, prb, hinges, validation, layout=None) -> Outcome:
+    """The pipeline's actuator step (aspec: the spec's `actuator` section; spec: the DesignSpec; prb: the
+    drawn, scaled linkage): sized from the validation, and, with a drawn `layout` (before
+    memsyn_cli.layout.frame.complete), drawn on it. The net check runs on the completed mask
+    (memsyn_cli.layout.nets.check_nets)."""
+    sized = size(aspec, validation, hinges, prb, spec.process, material)
+    if layout is None:
+        return Outcome(sized.record, None, sized.checks)
+    record, drawn, more = draw(sized.record, layout, prb, hinges, spec)
+    return Outcome(record, drawn, sized.checks + more)

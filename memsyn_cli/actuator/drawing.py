@@ -127,9 +127,10 @@ class CombParts:
         return [shapely.union_all([f, *fs]) for f, fs in zip(self.stator_frames, self.stator_fingers)]
 
 
-def comb_parts(g, spoke: float, rim_from: float, tol: float) -> CombParts:
+def comb_parts(g, spoke: float, rim_from: float, tol: float, fingers: bool = True) -> CombParts:
     """The pieces of comb `g` with its rotor spoke at angle `spoke` and its rim from angle `rim_from`
-    (rad, absolute; the rim runs the short way from one to the other as sorted)."""
+    (rad, absolute; the rim runs the short way from one to the other as sorted); without `fingers`
+    the frames only (where the comb may go is judged on those)."""
     c, w, gap, sw = g.center_um, g.finger_width_um, g.finger_gap_um, g.spoke_width_um
     h = sw / 2 / g.inner_radius_um
     a = [math.radians(x) for x in g.rotor_span_deg]
@@ -141,10 +142,11 @@ def comb_parts(g, spoke: float, rim_from: float, tol: float) -> CombParts:
     lo, hi = (lo, hi + over) if hi == spoke else (lo - over, hi)
     frame = shapely.union_all([geometry.annular_sector(c, g.rim_radius_um - sw / 2, g.rim_radius_um + sw / 2, lo, hi, tol),
                                _bar(c, spoke, g.rim_radius_um, r_last, sw)])
-    fingers = []
-    for r in g.finger_radii_um:
+    rotor_fingers = []
+    for r in g.finger_radii_um if fingers else ():
         cap = w / 2 / r
-        fingers += [finger(c, r, w, spoke, spoke - h - a[0] + cap, tol), finger(c, r, w, spoke, spoke + h + a[1] - cap, tol)]
+        rotor_fingers += [finger(c, r, w, spoke, spoke - h - a[0] + cap, tol),
+                          finger(c, r, w, spoke, spoke + h + a[1] - cap, tol)]
     s_frames, s_fingers, pads = [], [], []
     s_radii = g.inner_radius_um + w / 2 + 2 * (w + gap) * np.arange(g.rotor_fingers + 1)
     for side, sgn in ((0, -1), (1, 1)):
@@ -153,9 +155,9 @@ def comb_parts(g, spoke: float, rim_from: float, tol: float) -> CombParts:
         centre = np.asarray(c) + (g.outer_radius_um - w + g.pad_um / 2) * np.array([math.cos(b1), math.sin(b1)])
         pad = shapely.affinity.rotate(_square(centre, g.pad_um), b1, origin=tuple(centre), use_radians=True)
         s_frames.append(shapely.union_all([_bar(c, b1, g.inner_radius_um, g.outer_radius_um, sw), pad]))
-        s_fingers.append([finger(c, r, w, b1, tips + sgn * w / 2 / r, tol) for r in s_radii])
+        s_fingers.append([finger(c, r, w, b1, tips + sgn * w / 2 / r, tol) for r in s_radii] if fingers else [])
         pads.append(pad)
-    return CombParts(frame, fingers, s_frames, s_fingers, pads)
+    return CombParts(frame, rotor_fingers, s_frames, s_fingers, pads)
 
 
 def _input(prb, center) -> tuple[str, str]:
@@ -189,7 +191,7 @@ def candidates(phi_in: float):
 
 def _window(g, spoke: float, tol: float):
     """The comb's annulus between its two stator spokes, with the stators and their pads."""
-    parts = comb_parts(g, spoke, spoke, tol)
+    parts = comb_parts(g, spoke, spoke, tol, fingers=False)
     b = [math.radians(abs(x)) for x in g.stator_spoke_deg]
     ring = geometry.annular_sector(g.center_um, g.inner_radius_um, g.outer_radius_um, spoke - b[0], spoke + b[1], tol)
     return shapely.union_all([ring, *parts.stator_frames])
@@ -213,10 +215,10 @@ def place(record, layout: Layout, prb, hinges, spec):
         window = _window(g, spoke, tol)
         if window.distance(swept) < clear:
             continue
-        parts = comb_parts(g, spoke, rim_from, tol)
-        rim = parts.rotor_frame.difference(window)
+        rim = comb_parts(g, spoke, rim_from, tol, fingers=False).rotor_frame.difference(window)
         if rim.difference(body).distance(for_rim) < clear:
             continue
+        parts = comb_parts(g, spoke, rim_from, tol)
         return _drawn(record, layout, spec, body, parts, spoke, rim_from, joint)
     return record, layout, [check("actuator-fit", False,
                                   f"no angle about {joint} leaves the comb's window (r {g.inner_radius_um:.0f}–"
