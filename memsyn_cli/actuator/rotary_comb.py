@@ -85,14 +85,15 @@ class Comb:
         return float(fringe * es.EPS0 * depth * self.w * np.sum(1.0 / radii))
 
 
-def angles(ctx, load, r0: float) -> dict:
-    """The comb's angles at inner radius r0 for the motion of `load`."""
+def angles(ctx, load, r0: float, w: float) -> dict:
+    """The comb's angles at inner radius r0 for the motion of `load`, fingers of width w: their round
+    caps (w/2 long each, memsyn_cli.actuator.drawing.finger) are no part of the overlap kept."""
     t = load.input_rad
     lo, hi = float(min(t.min(), 0.0)), float(max(t.max(), 0.0))
     pos, neg = t[load.load > 0], t[load.load < 0]
     on_ccw = float(min(0.0, pos.min())) if len(pos) else 0.0  # CCW comb pulls from here to hi
     on_cw = float(min(0.0, -neg.max())) if len(neg) else 0.0  # CW comb, in its own (reversed) direction
-    h, tip, ov = ctx.spoke_um / 2 / r0, ctx.tip_um / r0, ctx.spec.min_overlap_um / r0
+    h, tip, ov = ctx.spoke_um / 2 / r0, ctx.tip_um / r0, (ctx.spec.min_overlap_um + w) / r0
     a = (-lo - on_cw + tip + ov, hi - on_ccw + tip + ov)
     return dict(h=h, tip=tip, a=a, reach=(-lo, hi), on=(on_cw, on_ccw))
 
@@ -111,12 +112,13 @@ def radii(ctx) -> tuple[float, float]:
     return rim, rim + ctx.spoke_um / 2 + 2 * ctx.trench_um
 
 
-def comb(ctx, ang: dict, r0: float, n: int) -> Comb | None:
+def comb(ctx, load, r0: float, n: int) -> Comb | None:
     """The comb of n rotor fingers, its width widened until its longest finger keeps sideways stable at
     max_voltage_V; None when no width does (the finger's length grows with the width faster than it helps)."""
     V, g = ctx.spec.max_voltage_V, ctx.gap_um
     w = ctx.width_um
     for _ in range(60):
+        ang = angles(ctx, load, r0, w)
         c = Comb(r0, n, w, g, ang["h"], ang["tip"], ang["a"], ang["reach"], ang["on"])
         length = c.r_out * max(c.a)  # the outermost finger, rotor or stator (both span a)
         need = es.width_for_length(length, g, V, ctx.E_MPa, ctx.spec.fringe_factor)
@@ -128,7 +130,7 @@ def comb(ctx, ang: dict, r0: float, n: int) -> Comb | None:
     return None
 
 
-def _best(ctx, ang, r0: float, torque: float):
+def _best(ctx, load, r0: float, torque: float):
     """(comb, reason): the fewest fingers that deliver `torque` at max V inside max_radius_um, or the
     strongest that fits and what stops it growing ("area" or "instability")."""
     V2, fringe = ctx.spec.max_voltage_V ** 2, ctx.spec.fringe_factor
@@ -136,7 +138,7 @@ def _best(ctx, ang, r0: float, torque: float):
     lo_n, hi_n = 1, MAX_FINGERS
     while lo_n <= hi_n:  # the gain grows with n while the comb fits and stays stable: bisect the smallest enough
         n = (lo_n + hi_n) // 2
-        c = comb(ctx, ang, r0, n)
+        c = comb(ctx, load, r0, n)
         if c is None or c.r_out > ctx.spec.max_radius_um:
             reason = "instability" if c is None else "area"
             hi_n = n - 1
@@ -146,9 +148,9 @@ def _best(ctx, ang, r0: float, torque: float):
         else:
             lo_n = n + 1
     if best is None:  # the strongest that fits (hi_n), and why one more finger does not
-        nxt = comb(ctx, ang, r0, hi_n + 1)
+        nxt = comb(ctx, load, r0, hi_n + 1)
         reason = "instability" if nxt is None else "area"
-        best = comb(ctx, ang, r0, hi_n) if hi_n >= 1 else None
+        best = comb(ctx, load, r0, hi_n) if hi_n >= 1 else None
     return best, reason
 
 
@@ -161,10 +163,9 @@ def size(ctx, load):
                          "not force (use actuator.kind: linear-comb)", "actuator.kind")
     spec, fringe, depth = ctx.spec, ctx.spec.fringe_factor, ctx.depth_um
     rim, r0 = radii(ctx)
-    ang = angles(ctx, load, r0)
     required = spec.margin * load.load
     peak = float(np.max(np.abs(required)))
-    c, reason = _best(ctx, ang, r0, peak)
+    c, reason = _best(ctx, load, r0, peak)
     if c is None:
         return _unbuildable(ctx, load, required, r0)
     gain = 0.5 * c.dC_dtheta(depth, fringe)  # µN·µm / V²

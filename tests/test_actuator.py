@@ -1,0 +1,157 @@
+"""The actuator (issue 24): sizing against closed forms measured on the drawn polygons, the comb drawn
+DRC- and net-clean on an SOI device, deliberate faults that must fail, and every example four-bar
+either driven within 150 V or failing with what limits it named."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import shapely
+import shapely.affinity
+import yaml
+from shapely.geometry import Polygon, box
+
+from memsyn_cli import actuator, api
+from memsyn_cli.actuator import drawing
+from memsyn_cli.actuator import electrostatics as es
+from memsyn_cli.actuator import rotary_comb
+from memsyn_cli.errors import InputError
+from memsyn_cli.layout import drc, frame, nets
+from memsyn_cli.layout.model import Layout, PolygonData
+from memsyn_cli.mechanics.materials import resolve
+from memsyn_cli.spec.actuator import ActuatorSpec
+
+ROTARY = ActuatorSpec(kind="rotary-comb")
+
+
+def bare(layout: Layout) -> Layout:
+    """The layout as the layout stage hands it to frame.complete: device, anchor, marker, release only."""
+    keep = ("device", "anchor", "marker", "release")
+    return Layout(layers={k: v if k in keep else v.model_copy(update={"polygons": []}) for k, v in layout.layers.items()},
+                  bbox_um=layout.bbox_um)
+
+
+def attach(design, aspec=ROTARY, layout=True):
+    spec = design.design_spec()
+    return actuator.attach(aspec, spec, resolve(spec.material), design.prb.scaled(design.scale), design.hinges,
+                           design.validation, bare(design.layout) if layout else None)
+
+
+@pytest.fixture(scope="module")
+def soi():
+    """The four-bar function generator on SOI (25 µm device layer, 30 µm links: the variant
+    tests/test_mask_release.py releases), with its rotary comb drawn and the mask completed as the
+    pipeline does."""
+    raw = yaml.safe_load(open("specs/fourbar_function.yaml"))
+    raw.update(name="ff-soi-comb", process={"etch": "soi", "depth_um": 25})
+    raw.setdefault("layout", {})["link_width_um"] = 30
+    d = api.synthesize(raw)
+    assert d.passed, [c for c in d.checks if not c.passed]
+    out = attach(d)
+    full = frame.complete(out.layout, d.design_spec(), d.name)
+    return d, out, full
+
+
+def _tagged(layout, tag):
+    return shapely.union_all([Polygon(p.exterior, p.holes) for p in layout.layers["device"].polygons if p.tag == tag])
+
+
+# ------------------------------------------------------------------------------ closed forms
+
+def test_arc_capacitance_is_the_parallel_plate_to_second_order():
+    """ε0 t / ln(b/a) against ε0 t r / g: equal to O((g/r)²), as the series of ln says."""
+    for r, g in ((100.0, 5.0), (1000.0, 5.0), (1000.0, 0.5)):
+        exact = es.arc_face_dC(r - g / 2, r + g / 2, 50.0)
+        plate = es.EPS0 * 50.0 * r / g
+        assert abs(exact / plate - 1) == pytest.approx((g / r) ** 2 / 12, rel=1e-2)
+
+
+def test_finger_stability_is_the_cantilever_on_a_negative_foundation():
+    """At the stable length k L⁴/EI is the clamped-free eigenvalue 1.8751⁴, and width_for_length inverts it."""
+    w, g, V, E = 3.0, 5.0, 150.0, 169e3
+    L = es.stable_finger_length(w, g, V, E)
+    k = 2 * es.EPS0 * 50.0 * V ** 2 / g ** 3
+    EI = E * 50.0 * w ** 3 / 12
+    assert k * L ** 4 / EI == pytest.approx(1.8750410 ** 4, rel=1e-12)
+    assert es.width_for_length(L, g, V, E) == pytest.approx(w, rel=1e-12)
+
+
+def _turned(geom, g, t):
+    return shapely.affinity.rotate(geom, t, origin=tuple(g.center_um), use_radians=True)
+
+
+def _mid_stroke(out):
+    """Half the stroke each comb pulls over (rad, signed: the CW comb's negative)."""
+    t = np.radians(out.record.input_deg)
+    return (0.5 * t.min(), 0.5 * t.max())
+
+
+def capacitance(rotor, stator, depth: float, gap: float, within: float = 1.2) -> float:
+    """C = ε0 t ∫ ds / gap(s) (pF) over the rotor's edge where it faces the stator within `within` × the
+    nominal gap: the edge cut into 0.1 µm pieces, each gap measured to the stator's boundary on the polygons."""
+    near = shapely.segmentize(rotor.boundary.intersection(stator.buffer(1.5 * gap)), 0.1)
+    segs = [np.asarray(ls.coords) for ls in getattr(near, "geoms", [near]) if ls.length > 0]
+    mids = np.concatenate([(s[1:] + s[:-1]) / 2 for s in segs])
+    ds = np.concatenate([np.hypot(*np.diff(s, axis=0).T) for s in segs])
+    d = shapely.distance(shapely.points(mids), stator.boundary)
+    on = d < within * gap
+    return es.EPS0 * depth * float(np.sum(ds[on] / d[on]))
+
+
+def test_rotary_torque_on_the_drawn_comb_is_its_closed_form(soi):
+    """dC/dθ measured on the written polygons (C = ε0 t ∫ ds/gap over the rotor's edge facing a stator, the
+    rotor turned ±δ about the pivot) against the sizing's exact-arc gain ½ dC/dθ = Σ ε0 t/ln(b/a) / 2 and
+    the closed form Σ ε0 t r / g per face: the energy method on the drawn overlap, both combs, each pulling
+    its own way, at rest and half way through its stroke."""
+    d, out, full = soi
+    g = out.record.geometry
+    rotor = _tagged(full, "actuator:rotor")
+    depth = d.design_spec().process.depth_um
+    plate = 2 * sum(es.EPS0 * depth * r / g.finger_gap_um for r in g.finger_radii_um)  # Σ ε0 t (r ± w/2)/g, both faces
+    assert 0.5 * plate == pytest.approx(g.torque_per_V2_uNum, rel=1e-3)
+    for n, sign, t in ((1, -1, _mid_stroke(out)[0]), (2, 1, _mid_stroke(out)[1]), (1, -1, 0.0), (2, 1, 0.0)):
+        stator = _tagged(full, f"actuator:stator:{n}")
+        delta = 0.01
+        dC = (capacitance(_turned(rotor, g, t + delta), stator, depth, g.finger_gap_um)
+              - capacitance(_turned(rotor, g, t - delta), stator, depth, g.finger_gap_um)) / (2 * delta)
+        # the drawn gaps are at least nominal (chords polygonised away from them): up to 2 arc tolerances wider
+        assert sign * dC == pytest.approx(2 * g.torque_per_V2_uNum, rel=1e-2), (n, t)
+
+
+def test_side_stiffness_of_the_drawn_comb_is_its_closed_form(soi):
+    """The rotor translated sideways on the drawn polygons: ½ V² d²C/dδ² with C = ε0 t Σ ds / gap over the
+    rotor's edge facing the CCW stator (gaps measured there), against the closed form ε0 t V²/g³ ∫ e_r e_rᵀ r dα
+    over the engaged faces: bracketed by the engaged arc without the round finger caps and with them."""
+    d, out, full = soi
+    g = out.record.geometry
+    depth, V, gap, w = d.design_spec().process.depth_um, 100.0, g.finger_gap_um, g.finger_width_um
+    t = _mid_stroke(out)[1]
+    rotor = _turned(_tagged(full, "actuator:rotor"), g, t)
+    stator = _tagged(full, "actuator:stator:2")
+    near = rotor.boundary.intersection(stator.buffer(1.5 * gap))
+    segs = [np.asarray(ls.coords) for ls in getattr(near, "geoms", [near]) if ls.length > 0]
+    mids = np.concatenate([(s[1:] + s[:-1]) / 2 for s in segs])
+    ds = np.concatenate([np.hypot(*np.diff(s, axis=0).T) for s in segs])
+    spoke = math.radians(g.spoke_deg)
+    u = np.array([math.cos(spoke + 1.0), math.sin(spoke + 1.0)])  # any direction: the matrix is checked along it
+
+    def C(shift):
+        return es.EPS0 * depth * float(np.sum(ds / shapely.distance(shapely.points(mids + shift * u), stator.boundary)))
+
+    h = 0.05
+    k_measured = 0.5 * V ** 2 * (C(h) - 2 * C(0.0) + C(-h)) / h ** 2
+    h0 = g.spoke_width_um / 2 / g.inner_radius_um
+    tip = spoke + h0 + math.radians(g.rotor_span_deg[1]) + t  # the rotor fingers' CCW tips, turned by t
+    beta0 = math.radians(g.stator_spoke_deg[1]) - h0 - math.radians(g.rotor_span_deg[1])  # the stator tips
+    bounds = []
+    for caps in (1.0, 0.0):
+        K = np.zeros((2, 2))
+        for r in g.finger_radii_um:
+            for face in (r - w / 2, r + w / 2):
+                cap = caps * (w / 2) / r
+                K += es.arc_side_matrix(np.array([face]), beta0 + cap, tip - cap)
+        bounds.append(es.EPS0 * depth * V ** 2 / gap ** 3 * float(u @ K @ u))
+    assert bounds[0] < k_measured < bounds[1] * 1.01, (bounds, k_measured)
+    assert k_measured == pytest.approx(0.5 * sum(bounds), rel=0.05)
