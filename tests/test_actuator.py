@@ -155,3 +155,108 @@ def test_side_stiffness_of_the_drawn_comb_is_its_closed_form(soi):
         bounds.append(es.EPS0 * depth * V ** 2 / gap ** 3 * float(u @ K @ u))
     assert bounds[0] < k_measured < bounds[1] * 1.01, (bounds, k_measured)
     assert k_measured == pytest.approx(0.5 * sum(bounds), rel=0.05)
+
+
+# ------------------------------------------------------------------------------ the drawn comb on the mask
+
+def _drc(layout, spec, bodies):
+    return drc.check(drc.layers_of_layout(layout), drc.rules_for(spec.process, spec.layout.arc_tolerance_um), bodies,
+                     drc.tagged_of_layout(layout))
+
+
+def test_the_comb_is_drawn_isolated_drc_and_net_clean_on_soi(soi):
+    """Rotor, two stators and the field are four nets the etch keeps apart; memsyn's DRC (merged silicon:
+    three bodies, the linkage with its rotor and the two stators), the SOI release on the written polygons
+    (the rotor comes free, the stators' pads stay anchored) and the buried oxide's isolation all pass."""
+    from memsyn_cli.layout import release
+
+    d, out, full = soi
+    spec = d.design_spec()
+    assert {c.name: c.passed for c in out.checks}["actuator-fit"]
+    assert {c.name: c.passed for c in out.checks}["actuator-isolation"]
+    tags = {p.tag for p in full.layers["device"].polygons}
+    assert {"actuator:rotor", "actuator:stator:1", "actuator:stator:2"} <= tags
+    assert {p.tag for p in full.layers["anchor"].polygons} >= {"actuator:stator:1", "actuator:stator:2"}
+    assert len(full.layers["pad"].polygons) == 3 and len(full.layers["actuator"].polygons) >= 3
+    report = _drc(full, spec, 3)
+    assert report.passed, [v.line() for v in report.violations[:5]]
+    checks = nets.check_nets(full, spec.process.trench_um, spec.layout.arc_tolerance_um)
+    assert all(c.passed for c in checks), checks
+    assert all(c.passed for c in release.written_checks(drc.layers_of_layout(full), spec.process))
+    # the comb is beside the linkage at rest and over the whole motion (the window was judged on the sweep)
+    g = out.record.geometry
+    assert g.outer_radius_um > g.inner_radius_um > g.rim_radius_um > 0
+
+
+def test_klayout_agrees_the_written_mask_is_clean(soi, tmp_path):
+    """KLayout (memsyn verify's rules) on the mask.gds written with the comb: no width, space, notch or
+    acute-angle findings; three bodies of silicon."""
+    pytest.importorskip("klayout.db")
+    from memsyn_cli.commands import verify
+    from memsyn_cli.export.files import write_design_folder
+
+    d, out, full = soi
+    spec = d.design_spec()
+    folder = write_design_folder(d.model_copy(update={"layout": full}), tmp_path, ["json", "gds"])
+    lmap = {k: (v.layer, v.datatype) for k, v in spec.layout.layers.items()}
+    kl = verify.klayout_rules(folder / "mask.gds", lmap, drc.rules_for(spec.process, spec.layout.arc_tolerance_um),
+                              drc.SILICON, warn=False)
+    found = {rule: n for rule, n in kl.items() if rule not in ("bodies", "dbu") and n}
+    assert not found, found
+    assert kl["bodies"] == 3
+
+
+def test_a_deliberate_short_fails_with_its_location(soi):
+    """A bar of silicon from a rotor finger across its gap to the stator: on the device layer alone, and
+    printed (the etch band drawn round the shorted silicon), net-short names both nets and where."""
+    d, out, full = soi
+    spec = d.design_spec()
+    g = out.record.geometry
+    r = g.finger_radii_um[0] + g.finger_width_um / 2  # the innermost rotor finger's outer face, gap beyond it
+    h0 = g.spoke_width_um / 2 / g.inner_radius_um
+    rotor_tip = math.radians(g.spoke_deg + g.rotor_span_deg[1]) + h0
+    stator_tip = math.radians(g.stator_spoke_deg[1] - g.rotor_span_deg[1]) - h0
+    a = 0.5 * (rotor_tip + stator_tip)  # the middle of the CCW comb's engaged arc at rest
+    x, y = np.asarray(g.center_um) + r * np.array([math.cos(a), math.sin(a)])
+    bridge = shapely.affinity.rotate(box(-1.0, -1.0, g.finger_gap_um + 1.0, 1.0), a, origin=(0, 0), use_radians=True)
+    bridge = shapely.affinity.translate(bridge, x, y)
+    dev = full.layers["device"]
+    shorted = dev.model_copy(update={"polygons": dev.polygons + [PolygonData(np.asarray(bridge.exterior.coords)[:-1],
+                                                                             tag="actuator:rotor")]})
+    on_device = nets.check_nets(Layout(layers={**full.layers, "device": shorted}, bbox_um=full.bbox_um),
+                                spec.process.trench_um, spec.layout.arc_tolerance_um)
+    short = {c.name: c for c in on_device}["net-short"]
+    assert not short.passed and "rotor–stator:2" in short.detail
+    at = np.array([float(v) for v in short.detail.split("at (")[1].split(")")[0].split(",")])
+    assert np.hypot(*(at - (x, y))) < 10.0, (short.detail, (x, y))
+    # printed: the short drawn before the etch band, as the pipeline would
+    raw = out.layout
+    printed = frame.complete(Layout(layers={**raw.layers, "device": raw.layers["device"].model_copy(
+        update={"polygons": raw.layers["device"].polygons + [shorted.polygons[-1]]})}, bbox_um=raw.bbox_um), spec, d.name)
+    failed = {c.name for c in nets.check_nets(printed, spec.process.trench_um, spec.layout.arc_tolerance_um)
+              if not c.passed}
+    assert {"net-short", "net-isolation"} <= failed
+
+
+def test_a_finger_gap_under_the_trench_is_refused_and_a_narrow_drawn_gap_fails(soi):
+    """finger_gap_um below the process's trench is bad input naming the field; a comb drawn with gaps that
+    narrow anyway fails memsyn's DRC (space) and the net check (clearance)."""
+    import dataclasses
+
+    d, out, full = soi
+    spec = d.design_spec()
+    trench = spec.process.trench_um
+    with pytest.raises(InputError) as e:
+        attach(d, ActuatorSpec(kind="rotary-comb", finger_gap_um=0.6 * trench), layout=False)
+    assert e.value.field == "actuator.finger_gap_um"
+    ctx = actuator.context(ROTARY, d.validation, d.hinges, d.prb.scaled(d.scale), spec.process, resolve(spec.material))
+    ctx = dataclasses.replace(ctx, gap_um=0.6 * trench)
+    fields, _ = rotary_comb.size(ctx, actuator.Load.of(d.validation))
+    rec = out.record.model_copy(update={"geometry": fields["geometry"]})
+    _, narrow, checks = actuator.draw(rec, bare(d.layout), d.prb.scaled(d.scale), d.hinges, spec)
+    assert {c.name: c.passed for c in checks}["actuator-fit"]
+    narrow = frame.complete(narrow, spec, d.name)
+    report = _drc(narrow, spec, 3)
+    assert "space" in {v.rule for v in report.violations}
+    clear = {c.name: c for c in nets.check_nets(narrow, trench, spec.layout.arc_tolerance_um)}["net-clearance"]
+    assert not clear.passed and "rotor" in clear.detail

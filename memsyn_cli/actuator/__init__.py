@@ -115,9 +115,12 @@ def context(aspec, validation, hinges, prb, process, material) -> Context:
     lever = aspec.lever_um or (math.dist(pivot, prb.joints[others[0]].xy_um) if others else 1.0)
     E = float(np.min(material.E_at(np.linspace(0.0, math.pi, 91))))
     gap = aspec.finger_gap_um or process.trench_um
+    # SOI: the rotor's spoke, where fingers cross it, must come free in the HF undercut like the rest of
+    # the rotor: half as wide as elsewhere (the crossing of a spoke s and fingers w holds √(s² + w²)/2)
+    spoke = aspec.spoke_width_um or (2 if process.etch == "soi" else 4) * process.min_line_um
     return Context(aspec, process.depth_um, gap, aspec.finger_width_um or process.min_line_um,
-                   aspec.tip_gap_um or 3 * gap, aspec.spoke_width_um or 4 * process.min_line_um, E, pivot, hinge,
-                   lever, process.trench_um, process.min_line_um, isolation(process))
+                   aspec.tip_gap_um or 3 * gap, spoke, E, pivot, hinge, lever, process.trench_um,
+                   process.min_line_um, isolation(process))
 
 
 def size(aspec, validation, hinges, prb, process, material) -> Sized:

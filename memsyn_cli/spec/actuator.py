@@ -26,7 +26,7 @@ class ActuatorSpec(Strict):
     min_overlap_um: Positive = Field(5.0, le=1e3)  # engagement kept at the stroke's ends (innermost finger)
     tip_gap_um: Positive | None = Field(None, le=1e3)  # finger tip to the facing spoke at the stroke's end;
     # default 3 x the finger gap (the tip faces then pull ≤ 1/9 of a side gap's pressure)
-    spoke_width_um: Positive | None = Field(None, le=1e3)  # radial spokes and the rotor's rim; default 4 x min line
+    spoke_width_um: Positive | None = Field(None, le=1e3)  # radial spokes and the rotor's rim; default 4 x min line (SOI: 2 x, to release)
     max_radius_um: Positive = Field(3000.0, le=1e5)  # rotary comb: outermost finger from the input pivot (the area)
     pad_um: Positive = Field(100.0, ge=10.0, le=1e4)  # bond pad side (square, on the `pad` layer)
     fringe_factor: Positive = Field(1.0, ge=1.0, le=3.0)  # comb capacitance / parallel plate (1: plates only)
