@@ -88,16 +88,23 @@ def _mid_stroke(out):
     return (0.5 * t.min(), 0.5 * t.max())
 
 
-def capacitance(rotor, stator, depth: float, gap: float, within: float = 1.2) -> float:
-    """C = ε0 t ∫ ds / gap(s) (pF) over the rotor's edge where it faces the stator within `within` × the
-    nominal gap: the edge cut into 0.1 µm pieces, each gap measured to the stator's boundary on the polygons."""
+def facing(rotor, stator, gap: float, within: float = 1.5):
+    """(midpoints, lengths) of the rotor's edge within `within` × gap of the stator, in 0.1 µm pieces."""
     near = shapely.segmentize(rotor.boundary.intersection(stator.buffer(1.5 * gap)), 0.1)
     segs = [np.asarray(ls.coords) for ls in getattr(near, "geoms", [near]) if ls.length > 0]
     mids = np.concatenate([(s[1:] + s[:-1]) / 2 for s in segs])
     ds = np.concatenate([np.hypot(*np.diff(s, axis=0).T) for s in segs])
-    d = shapely.distance(shapely.points(mids), stator.boundary)
-    on = d < within * gap
-    return es.EPS0 * depth * float(np.sum(ds[on] / d[on]))
+    on = shapely.distance(shapely.points(mids), stator.boundary) < within * gap
+    return mids[on], ds[on]
+
+
+def capacitance(rotor, stator, depth: float, gap: float, within: float = 1.2, shift=(0.0, 0.0), pieces=None) -> float:
+    """C = ε0 t ∫ ds / gap(s) (pF) over the rotor's edge where it faces the stator within `within` × the
+    nominal gap, each gap measured to the stator's boundary on the polygons; `pieces` (from `facing`) moved
+    by `shift` keeps the same pieces of edge (a sideways shift: no piece comes or goes)."""
+    mids, ds = pieces if pieces is not None else facing(rotor, stator, gap, within)
+    d = shapely.distance(shapely.points(mids + np.asarray(shift)), stator.boundary)
+    return es.EPS0 * depth * float(np.sum(ds / d))
 
 
 def test_rotary_torque_on_the_drawn_comb_is_its_closed_form(soi):
@@ -260,3 +267,147 @@ def test_a_finger_gap_under_the_trench_is_refused_and_a_narrow_drawn_gap_fails(s
     assert "space" in {v.rule for v in report.violations}
     clear = {c.name: c for c in nets.check_nets(narrow, trench, spec.layout.arc_tolerance_um)}["net-clearance"]
     assert not clear.passed and "rotor" in clear.detail
+
+
+# ------------------------------------------------------------------------------ linear comb and chevron
+
+def test_linear_comb_force_and_side_pull_in_on_drawn_fingers_against_closed_forms():
+    """A straight comb drawn as polygons: F/V² = ½ dC/dx measured there (∫ ds/gap, the rotor moved ±δ)
+    against n ε0 t / g; its sideways stiffness ½ V² d²C/dy² against 2 n ε0 t L V²/g³; and on a parallel-beam
+    suspension (two guided beams: k_x = 24 EI/L³ along the motion, k_y = 2 EA/L across) the side pull-in
+    from the measured matrix against √(k_y g³ / (2 n ε0 t L))."""
+    from memsyn_cli.actuator import linear_comb
+
+    n, length, w, g, ov, t = 12, 60.0, 3.0, 2.0, 25.0, 25.0
+    rotor, stator = linear_comb.draw_comb(n, length, w, g, ov)
+
+    def C(dx, dy):
+        return capacitance(shapely.affinity.translate(rotor, dx, dy), stator, t, g, within=1.05)
+
+    d = 0.5
+    force_per_V2 = 0.5 * (C(d, 0) - C(-d, 0)) / (2 * d)
+    assert force_per_V2 == pytest.approx(n * es.finger_force(t, g, 1.0), rel=1e-3)
+    V, h = 50.0, 0.02
+    pieces = facing(rotor, stator, g, 1 + 1e-9)  # the edge that faces the stator at the nominal gap
+
+    def Cs(dx, dy):
+        return capacitance(rotor, stator, t, g, within=1.05, shift=(dx, dy), pieces=pieces)
+
+    kyy = 0.5 * V ** 2 * (Cs(0, h) - 2 * Cs(0, 0) + Cs(0, -h)) / h ** 2
+    kxx = 0.5 * V ** 2 * (C(h, 0) - 2 * C(0, 0) + C(-h, 0)) / h ** 2
+    closed = n * es.side_stiffness_per_length(t, g, V) * ov
+    assert kyy == pytest.approx(closed, rel=3e-3)  # the pieces at the fingers' corners add 0.16 %
+    assert abs(kxx) < 1e-3 * kyy  # along the motion the force does not change while engaged
+    E, wb, Lb = 169e3, 2.0, 300.0
+    k_susp = np.diag([2 * 12 * E * t * wb ** 3 / 12 / Lb ** 3, 2 * E * t * wb / Lb])
+    v_si = es.side_instability_V(V, k_susp, np.array([[kxx, 0.0], [0.0, kyy]]))
+    assert v_si == pytest.approx(math.sqrt(k_susp[1, 1] * g ** 3 / (2 * n * es.EPS0 * t * ov)), rel=2e-2)
+
+
+def test_chevron_sizing_is_the_bent_beam_closed_form():
+    """The chevron's blocked force / stiffness is its free stroke αΔT L / sin θ; the chosen angle is the
+    best one for the stroke (the force at the stroke is lower either side of it); power 12 κ A ΔT / L per beam."""
+    import dataclasses
+
+    from memsyn_cli.actuator import chevron
+    from memsyn_cli.actuator.model import ChevronGeometry
+
+    spec = ActuatorSpec(kind="chevron", chevron_beam_length_um=1000.0, max_temperature_rise_K=400.0, margin=1.0)
+    ctx = actuator.Context(spec, 25.0, 2.0, 3.0, 6.0, 12.0, 169e3, (0.0, 0.0), None, 1.0, 2.0, 3.0, "SOI")
+    x = np.linspace(-5.0, 5.0, 11)
+    load = actuator.Load(x, 200.0 * np.sign(x), "µN", False, x)
+    fields, checks = chevron.size(ctx, load)
+    geo: ChevronGeometry = fields["geometry"]
+    aT = chevron.ALPHA_SI * 400.0
+    s = math.sin(math.radians(geo.angle_deg))
+    assert geo.free_stroke_um == pytest.approx(aT * 1000.0 / s, rel=1e-12)
+    A = 6.0 * 25.0
+
+    def per_pair(sin_t):
+        return 2 * 169e3 * A * (aT * sin_t - 5.0 * sin_t ** 2 / 1000.0)
+
+    assert per_pair(s) >= per_pair(s * 1.05) and per_pair(s) >= per_pair(s * 0.95)
+    assert geo.beam_pairs * per_pair(s) >= 200.0 > (geo.beam_pairs - 1) * per_pair(s)
+    assert fields["power_mW"] == pytest.approx(2 * geo.beam_pairs * 12 * chevron.KAPPA_SI * A / 1000.0 * 400.0 * 1e-3,
+                                               rel=1e-12)
+    assert checks[0].passed
+    far = dataclasses.replace(ctx)
+    fields, checks = chevron.size(far, actuator.Load(x, 200.0 * np.sign(x), "µN", False, 100 * x))
+    assert not checks[0].passed and fields["limit"] == "stroke"
+
+
+# ------------------------------------------------------------------------------ the examples, the record, the picture
+
+EXAMPLES = ["fourbar_function", "function_log10", "guidance_4pose", "guidance_5pose", "path_timed", "arc_generator"]
+LIMITS = ("load", "area", "instability", "stroke")
+
+
+@pytest.fixture(scope="module")
+def examples():
+    return {name: api.synthesize(f"specs/{name}.yaml") for name in EXAMPLES}
+
+
+@pytest.mark.parametrize("kind", ["rotary-comb", "linear-comb", "chevron"])
+def test_every_example_four_bar_gets_an_actuator_within_150_V_or_names_what_limits(examples, kind):
+    """Each example (DRIE, as shipped: isolation is judged apart, below) sized for 1.5 × its validated load:
+    it fits at ≤ 150 V, or its record and a failed check name the limit (the load, the area, the
+    instability, the stroke) and say what to change."""
+    for name, d in examples.items():
+        out = attach(d, ActuatorSpec(kind=kind), layout=False)
+        r = out.record
+        assert r.max_voltage_V == 150.0 and r.margin == 1.5
+        assert len(r.required) == len(r.delivered) == len(r.input_deg) == d.validation.steps
+        assert np.allclose(r.required, 1.5 * np.array([x[0] for x in d.validation.curves["load"]["device"]]))
+        sizing = [c for c in out.checks if c.name != "actuator-isolation"]
+        if all(c.passed for c in sizing):
+            assert r.voltage_V is None or r.voltage_V <= 150.0 + 1e-9
+            assert all(abs(dl) >= abs(rq) * (1 - 1e-9) for dl, rq in zip(r.delivered, r.required))
+        else:
+            assert r.limit in LIMITS, (name, r.limit)
+            failed = [c for c in sizing if not c.passed]
+            assert any(word in c.detail for c in failed for word in LIMITS + ("pull-in", "pull in")), failed
+            assert any(r.limit in c.detail for c in failed), (r.limit, failed)
+
+
+def test_bulk_silicon_is_refused_naming_the_process(examples):
+    """DRIE on bulk silicon: nothing isolates the stators from the rotor's anchor: a failed check naming
+    process.etch and what to do; SOI passes it (the buried oxide; test above)."""
+    out = attach(examples["fourbar_function"], layout=False)
+    iso = {c.name: c for c in out.checks}["actuator-isolation"]
+    assert not iso.passed and iso.location == "process.etch" and "soi" in iso.detail
+    assert "none" in out.record.isolation and not out.record.fits
+
+
+def test_rotary_sizing_is_the_fewest_fingers_that_deliver(examples):
+    """Raise max_voltage_V until the arc generator's comb delivers: the comb then delivers 1.5 × the load
+    everywhere at ≤ max_voltage_V, and one rotor finger fewer would not (the sizing is the smallest)."""
+    d = examples["arc_generator"]
+    out = attach(d, ActuatorSpec(kind="rotary-comb", max_voltage_V=400.0), layout=False)
+    r, g = out.record, out.record.geometry
+    assert {c.name: c.passed for c in out.checks}["actuator-load"]
+    assert r.voltage_V <= 400.0 and max(r.voltage_needed_V) == pytest.approx(r.voltage_V)
+    spec = d.design_spec()
+    ctx = actuator.context(ActuatorSpec(kind="rotary-comb", max_voltage_V=400.0), d.validation, d.hinges,
+                           d.prb.scaled(d.scale), spec.process, resolve(spec.material))
+    fewer = rotary_comb.comb(ctx, actuator.Load.of(d.validation), g.inner_radius_um, g.rotor_fingers - 1)
+    need = 1.5 * d.validation.input_torque_uNum_max
+    assert 0.5 * fewer.dC_dtheta(ctx.depth_um, 1.0) * 400.0 ** 2 < need <= g.torque_per_V2_uNum * 400.0 ** 2
+
+
+def test_the_record_round_trips_and_the_picture_shows_it(soi, tmp_path):
+    """design.json's `actuator` block read back is the same record; actuator.png is written and every
+    curve its legend lists lies inside its axes."""
+    from memsyn_cli.actuator.model import Actuator
+    from memsyn_cli.export import actuator_plot
+
+    d, out, full = soi
+    back = Actuator.model_validate_json(out.record.model_dump_json())
+    assert back == out.record
+    fig = actuator_plot.draw(out.record, tmp_path / "actuator.png")
+    assert (tmp_path / "actuator.png").stat().st_size > 10_000
+    for ax in fig.axes:
+        y0, y1 = ax.get_ylim()
+        for line in ax.get_lines():
+            y = np.asarray(line.get_ydata(), float)
+            assert np.all((y >= y0 - 1e-9) & (y <= y1 + 1e-9)), line.get_label()
+        assert ax.get_legend() is not None

@@ -58,10 +58,11 @@ def size(ctx, load):
                     (f"; needs more than max_fingers {spec.max_fingers} (the area)" if not fits_n else
                      f" > max_voltage_V {V:g} V (the load)"))),
               check("actuator-side-instability", volts < v_si,
-                    f"side pull-in at {v_si:.1f} V (input hinge {ctx.k_side} µN/µm against 2 n ε0 t L V²/g³); "
-                    f"drive {volts:.1f} V"),
+                    f"side instability at {v_si:.1f} V (input hinge {ctx.k_side or 0:.4g} µN/µm against "
+                    f"2 n ε0 t L V²/g³); drive {volts:.1f} V" + ("" if volts < v_si else
+                    ": a stiffer input hinge (hinges.type: multi-beam), fewer longer-gapped fingers (finger_gap_um)")),
               check("actuator-pull-in", volts < v_pi, f"tips closing at the stroke's end pull in at {v_pi:.1f} V; "
-                    f"drive {volts:.1f} V")]
+                    f"drive {volts:.1f} V" + ("" if volts < v_pi else ": a larger actuator.tip_gap_um"))]
     limit = None if fits_v else ("area" if not fits_n else "load")
     if limit is None and not all(c.passed for c in checks):
         limit = "instability"
@@ -69,3 +70,23 @@ def size(ctx, load):
                 delivered=delivered.tolist(), voltage_needed_V=np.sqrt(np.abs(required) / (n * per)).tolist(),
                 pull_in_V=v_pi if math.isfinite(v_pi) else None,
                 side_instability_V=v_si if math.isfinite(v_si) else None), checks
+
+
+def draw_comb(fingers: int, length: float, width: float, gap: float, overlap: float, backbone: float = 10.0):
+    """(rotor, stator) shapely polygons of a straight comb at rest, moving along +x into the stator: the
+    rotor's n fingers on a backbone at x ≤ 0, the stator's n + 1 fingers on a backbone beyond, engaged by
+    `overlap` (µm). Not placed on a mask: for the closed forms' checks and for review."""
+    from shapely.geometry import box
+    import shapely
+
+    pitch = 2 * (width + gap)
+    ys = (np.arange(fingers) + 0.5) * pitch  # rotor finger centres; stator fingers at ys ± pitch/2
+    height = fingers * pitch
+    x_tip = length
+    rotor = [box(-backbone, -width / 2, 0.0, height + width / 2)]
+    rotor += [box(0.0, y - width / 2, x_tip, y + width / 2) for y in ys]
+    s0 = x_tip - overlap  # stator tips
+    s1 = s0 + length  # stator backbone
+    stator = [box(s1, -width / 2 - pitch, s1 + backbone, height + width / 2 + pitch)]
+    stator += [box(s0, y - width / 2, s1, y + width / 2) for y in np.arange(fingers + 1) * pitch]
+    return shapely.union_all(rotor), shapely.union_all(stator)

@@ -221,7 +221,7 @@ def _side_check(ctx, volts: float, v_si: float):
                      "the rotor centred (hinge record without translational_stiffness_uN_per_um)")
     ok = volts < v_si
     return check("actuator-side-instability", ok,
-                 f"the rotor stays centred up to {v_si:.1f} V (input hinge {ctx.k_side:.4g} µN/µm against the "
+                 f"side instability at {v_si:.1f} V: the rotor stays centred up to there (input hinge {ctx.k_side:.4g} µN/µm against the "
                  f"fingers' 2 n ε0 t L V²/g³ over the engaged arc); drive {volts:.1f} V" +
                  ("" if ok else ": stiffer input hinge (hinges.type: multi-beam) or a wider finger_gap_um"))
 
@@ -229,7 +229,7 @@ def _side_check(ctx, volts: float, v_si: float):
 def _pull_in_check(volts: float, v_pi: float):
     ok = volts < v_pi
     return check("actuator-pull-in", ok,
-                 f"finger tips and spokes that close at the stroke's ends pull in at {v_pi:.1f} V (the validated "
+                 f"pull-in at {v_pi:.1f} V of the finger tips and spokes that close at the stroke's ends (the validated "
                  f"stiffness there); drive {volts:.1f} V" + ("" if ok else ": a larger actuator.tip_gap_um"))
 
 
