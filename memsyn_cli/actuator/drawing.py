@@ -32,6 +32,7 @@ from memsyn_cli.layout import build
 from memsyn_cli.layout.model import LayerData, Layout, PolygonData
 
 STEP_DEG = 5.0  # spoke angles tried, either side of opposite the input link
+COARSE_UM = 0.1  # the swept linkage is judged on outlines simplified this much (the clearance asks it more)
 
 
 def _motion_confs(prb):
@@ -55,6 +56,7 @@ def obstacles(layout: Layout, prb, hinges, input_link: str):
     by_joint = {h.joint: h for h in hinges}
     parts = []  # (geometry, links it moves with)
     for tag, poly in tagged.items():
+        poly = poly.simplify(COARSE_UM)
         kind, _, name = tag.partition(":")
         if kind == "link":
             parts.append((poly, (name,)))
@@ -210,7 +212,7 @@ def place(record, layout: Layout, prb, hinges, spec):
         return record, layout, [check("actuator-fit", False, f"the rotor's rim at r {g.rim_radius_um:.0f} µm does not "
                                       f"cross the input link {link}: the link is shorter than its hinge and the rim")]
     swept, for_rim = obstacles(layout, prb, hinges, link)
-    clear = trench + 2 * tol
+    clear = trench + 2 * tol + COARSE_UM
     for spoke, rim_from in candidates(phi_in):
         window = _window(g, spoke, tol)
         if window.distance(swept) < clear:

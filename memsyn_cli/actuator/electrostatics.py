@@ -30,8 +30,8 @@ CANTILEVER_ROOT4 = 1.8750410 ** 4  # β⁴L⁴ of a clamped-free beam's first mo
 def arc_face_dC(r_in: float, r_out: float, depth: float, fringe: float = 1.0) -> float:
     """dC/dφ (pF/rad) of two concentric arc faces at radii r_in < r_out: ε0 t / ln(r_out / r_in).
 
-    >>> round(arc_face_dC(1000.0, 1005.0, 50.0) / (EPS0 * 50.0 * 1002.5 / 5.0), 6)
-    1.000002
+    >>> round(arc_face_dC(1000.0, 1005.0, 50.0) / (EPS0 * 50.0 * 1002.5 / 5.0), 6)  # 1 − (g/r)²/12
+    0.999998
     """
     return fringe * EPS0 * depth / math.log(r_out / r_in)
 
@@ -73,8 +73,8 @@ def pull_in_V(stiffness: float, b_coeff: float, gap: float) -> float:
     """Pull-in voltage of a gap-closing pair: √(8 k g³ / (27 B)) with B = ε0 A (plates) or Σ ε0 Aₖ / rₖ
     (a rotation closing faces at radii rₖ; then k is torsional and g an angle).
 
-    >>> round(pull_in_V(1.0, EPS0 * 100.0, 2.0), 3)  # k = 1 µN/µm, A = 100 µm², g = 2 µm
-    189.784
+    >>> round(pull_in_V(1.0, EPS0 * 100.0, 2.0), 2)  # k = 1 µN/µm, A = 100 µm², g = 2 µm
+    51.74
     """
     if b_coeff <= 0:
         return math.inf
