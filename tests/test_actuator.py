@@ -14,7 +14,6 @@ import yaml
 from shapely.geometry import Polygon, box
 
 from memsyn_cli import actuator, api
-from memsyn_cli.actuator import drawing
 from memsyn_cli.actuator import electrostatics as es
 from memsyn_cli.actuator import rotary_comb
 from memsyn_cli.errors import InputError

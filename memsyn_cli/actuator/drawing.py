@@ -24,12 +24,12 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 import shapely.affinity
-from shapely.geometry import Point, Polygon
+from shapely.geometry import Polygon
 
 from memsyn_cli.checks import check
 from memsyn_cli.hinges import geometry
 from memsyn_cli.layout import build
-from memsyn_cli.layout.model import LayerData, Layout, PolygonData
+from memsyn_cli.layout.model import LayerData, Layout
 
 STEP_DEG = 5.0  # spoke angles tried, either side of opposite the input link
 COARSE_UM = 0.1  # the swept linkage is judged on outlines simplified this much (the clearance asks it more)
