@@ -410,3 +410,18 @@ def test_the_record_round_trips_and_the_picture_shows_it(soi, tmp_path):
             y = np.asarray(line.get_ydata(), float)
             assert np.all((y >= y0 - 1e-9) & (y <= y1 + 1e-9)), line.get_label()
         assert ax.get_legend() is not None
+
+
+def test_fringe_factor_from_a_2d_electrostatic_fe_of_one_finger_pair():
+    """scikit-fem, quadratic triangles on the cross-section of an engaged finger pair: converged under
+    refinement; the fringe adds a capacitance independent of the depth (C' = ε0 (t/g + c) when t ≫ g),
+    so the factor over the plates falls as g/t; at the SOI example's fingers (3 µm wide, 2.5 µm gaps,
+    25 µm deep) it is 1.11: the plates alone (fringe_factor 1) understate the force by about 11 %."""
+    from memsyn_cli.actuator import fringe
+
+    coarse, fine = fringe.fringe_factor(3.0, 2.5, 25.0, h=1.0), fringe.fringe_factor(3.0, 2.5, 25.0, h=0.25)
+    assert coarse == pytest.approx(fine, rel=1e-3)
+    c = [fringe.side_capacitance(3.0, 2.5, t) / es.EPS0 - t / 2.5 for t in (25.0, 50.0)]
+    assert c[0] == pytest.approx(c[1], rel=5e-3)
+    assert fringe.fringe_factor(3.0, 2.5, 100.0) - 1 == pytest.approx((fine - 1) / 4, rel=2e-2)
+    assert 1.05 < fine < 1.2

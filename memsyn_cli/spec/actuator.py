@@ -29,7 +29,8 @@ class ActuatorSpec(Strict):
     spoke_width_um: Positive | None = Field(None, le=1e3)  # radial spokes and the rotor's rim; default 4 x min line (SOI: 2 x, to release)
     max_radius_um: Positive = Field(3000.0, le=1e5)  # rotary comb: outermost finger from the input pivot (the area)
     pad_um: Positive = Field(100.0, ge=10.0, le=1e4)  # bond pad side (square, on the `pad` layer)
-    fringe_factor: Positive = Field(1.0, ge=1.0, le=3.0)  # comb capacitance / parallel plate (1: plates only)
+    fringe_factor: Positive = Field(1.0, ge=1.0, le=3.0)  # comb capacitance / parallel plate (1: plates only;
+    # memsyn_cli.actuator.fringe's 2-D FE gives 1.11 at t/g = 10)
     # linear comb and chevron push the input link tangentially at this distance from its pivot; default the link
     lever_um: Positive | None = Field(None, le=1e5)
     max_fingers: int = Field(2000, ge=1, le=100000)  # linear comb: finger pairs at most (the area)
