@@ -68,7 +68,7 @@ def obstacles(layout: Layout, prb, hinges, input_link: str):
             for link in links:
                 at = _moved(poly, prb, link, conf)
                 swept.append(at)
-                if not (links == (input_link,)):
+                if links != (input_link,):
                     rim.append(_moved(at, prb, input_link, conf, inverse=True))
     return shapely.union_all(swept), shapely.union_all(rim)
 
