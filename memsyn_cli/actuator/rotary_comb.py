@@ -42,7 +42,6 @@ class Comb:
     tip: float  # tip gap angle at r0
     a: tuple[float, float]  # rotor finger arc: CW comb, CCW comb (rad)
     reach: tuple[float, float]  # |hi| of each comb's direction (CW: −lo, CCW: hi)
-    on: tuple[float, float]  # where each comb starts pulling, in its own direction (≤ 0)
 
     @property
     def rotor_radii(self) -> np.ndarray:
@@ -95,7 +94,7 @@ def angles(ctx, load, r0: float, w: float) -> dict:
     on_cw = float(min(0.0, -neg.max())) if len(neg) else 0.0  # CW comb, in its own (reversed) direction
     h, tip, ov = ctx.spoke_um / 2 / r0, ctx.tip_um / r0, (ctx.spec.min_overlap_um + w) / r0
     a = (-lo - on_cw + tip + ov, hi - on_ccw + tip + ov)
-    return dict(h=h, tip=tip, a=a, reach=(-lo, hi), on=(on_cw, on_ccw))
+    return dict(h=h, tip=tip, a=a, reach=(-lo, hi))
 
 
 def radii(ctx) -> tuple[float, float]:
@@ -119,7 +118,7 @@ def comb(ctx, load, r0: float, n: int) -> Comb | None:
     w = ctx.width_um
     for _ in range(60):
         ang = angles(ctx, load, r0, w)
-        c = Comb(r0, n, w, g, ang["h"], ang["tip"], ang["a"], ang["reach"], ang["on"])
+        c = Comb(r0, n, w, g, ang["h"], ang["tip"], ang["a"], ang["reach"])
         length = c.r_out * max(c.a)  # the outermost finger, rotor or stator (both span a)
         need = es.width_for_length(length, g, V, ctx.E_MPa, ctx.spec.fringe_factor)
         if need <= w * (1 + 1e-9):
