@@ -92,7 +92,7 @@ def test_model_of_many_polygons_is_arrays_not_lists():
 def test_default_layer_map():
     layers = {n: (l.layer, l.datatype) for n, l in LayoutSpec().layers.items()}
     assert layers == {"device": (1, 0), "anchor": (2, 0), "etch": (3, 0), "release": (4, 0), "marker": (10, 0),
-                      "drc": (11, 0), "die": (20, 0), "text": (21, 0)}
+                      "drc": (11, 0), "die": (20, 0), "text": (21, 0), "actuator": (30, 0), "pad": (31, 0)}
 
 
 def test_layer_map_needs_distinct_numbers():

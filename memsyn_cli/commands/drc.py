@@ -141,7 +141,7 @@ def run(source: Path, out: Path | None, quiet: bool, spec: Path | None = None, o
         layers, rules, tagged, lmap, top, process, origin = inputs(source, spec, override)
     except InputError as err:
         return error(err)
-    report = drc.check(layers, rules, 1, tagged or None)
+    report = drc.check(layers, rules, drc.bodies_expected(tagged), tagged or None)
     released = []
     if process.etch == "soi":
         from memsyn_cli.layout import release

@@ -69,6 +69,7 @@ class Row:
     note: str = ""
     klayout_at: list[tuple[float, float]] = field(default_factory=list)  # every KLayout finding, µm
     memsyn_at: list[tuple[float, float]] = field(default_factory=list)  # every memsyn finding, µm
+    expected: int = 1  # bodies: the device, and each actuator stator
 
     @property
     def where(self) -> list[tuple[float, float]]:
@@ -84,7 +85,7 @@ class Row:
     @property
     def clean(self) -> bool:
         if self.rule == "bodies":
-            return self.memsyn == 1 and self.klayout == 1
+            return self.memsyn == self.expected and self.klayout == self.expected
         return self.memsyn == 0 and not self.klayout
 
 
@@ -169,7 +170,8 @@ def compare(folder: Path, warn: bool = True) -> tuple[list[Row], object]:
     gds = folder / "mask.gds"
     layers, rules, _, lmap, _, process, _ = inputs(gds)  # the process and layer map of the design.json beside it
     design = load(folder / "design.json")
-    ours = drc.check(layers, rules, 1, None)
+    expected = drc.bodies_expected(drc.tagged_of_layout(design.layout)) if design.layout is not None else 1
+    ours = drc.check(layers, rules, expected, None)
     mine = {r: [(v.x, v.y) for v in ours.violations if v.rule == ("connectivity" if r == "bodies" else r)] for r in COMPARED}
     kl = klayout_rules(gds, lmap, rules, drc.SILICON, warn)
     notes = {"validity": "KLayout: self-overlapping parts only (its reader drops repeated vertices)",
@@ -181,7 +183,7 @@ def compare(folder: Path, warn: bool = True) -> tuple[list[Row], object]:
     rows = []
     for r in COMPARED:
         if r == "bodies":
-            rows.append(Row(r, ours.bodies, kl["bodies"], notes[r], memsyn_at=mine[r]))
+            rows.append(Row(r, ours.bodies, kl["bodies"], notes[r], memsyn_at=mine[r], expected=expected))
         elif r == "aspect-ratio" and kl[r] is None:
             rows.append(Row(r, len(mine[r]), 0, f"inactive: {rules.depth_um:g} µm / {rules.max_aspect:g} is at most "
                                                  f"the {rules.min_trench_um:g} µm trench (space and notch cover it)",

@@ -434,6 +434,10 @@ def design_writers(design, formats, dxf_version: str = "R2010") -> Writers:
             from memsyn_cli.export import validation_plot
 
             w["validation.png"] = lambda p: validation_plot.draw(design, p)
+        if getattr(design, "actuator", None) is not None:
+            from memsyn_cli.export import actuator_plot
+
+            w["actuator.png"] = lambda p: actuator_plot.draw(design, p)
         for fname, target in _figures(design).items():
             mod, fn = target.split(":")
             w[fname] = lambda p, f=getattr(importlib.import_module(mod), fn): f(design, p)

@@ -125,7 +125,8 @@ def _clip_lines(lines, box) -> list:
 STYLE = {"link": dict(fc=COLOURS["link"], label="rigid links (device layer)"),
          "ground": dict(fc=COLOURS["ground"], hatch="//", label="anchored frame (ground link)"),
          "beam": dict(fc=COLOURS["beam"], label="flexural hinge beams"),
-         "point": dict(fc=COLOURS["point"], label="point markers")}
+         "point": dict(fc=COLOURS["point"], label="point markers"),
+         "actuator": dict(fc="#9edae5", label="actuator: rotor and stators (device layer)")}
 
 
 def _draw_device(ax, groups) -> None:

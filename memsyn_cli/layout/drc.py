@@ -712,9 +712,16 @@ def layers_of_gds(path, layer_map: dict[str, tuple[int, int]]) -> dict:
     return out
 
 
+def bodies_expected(tags) -> int:
+    """One body of silicon (the monolithic device), and one more per actuator stator: each is its own
+    anchored net (memsyn_cli.layout.nets)."""
+    return 1 + len({t for t in tags if t.startswith("actuator:stator:")})
+
+
 def check_layout(layout, process, arc_tolerance_um: float) -> Report:
     rules = rules_for(process, arc_tolerance_um)
-    return check(layers_of_layout(layout), rules, 1, tagged_of_layout(layout))
+    tagged = tagged_of_layout(layout)
+    return check(layers_of_layout(layout), rules, bodies_expected(tagged), tagged)
 
 
 def checks(report: Report) -> list:
