@@ -36,7 +36,7 @@ from memsyn_cli.checks import check
 from memsyn_cli.errors import InputError
 from memsyn_cli.kinematics import KinematicsResult, fourbar
 from memsyn_cli.kinematics import analysis as an
-from memsyn_cli.kinematics.displacement import J, dyad_rows, poles, row_residual
+from memsyn_cli.kinematics.displacement import J, apply, displacements, dyad_rows, poles, row_residual
 from memsyn_cli.kinematics.dyads import (
     Dyad,
     center_from_circle,
@@ -429,39 +429,300 @@ def fourbar_prb(confs: list[dict], res=None):
     moves = an.motion(res, confs[0]["D"], confs[0]["M"]) if res is not None else []
     return fourbar.prb(confs, point="P", motion=moves)
 
-def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
-    poses = np.array([[p.x_um, p.y_um, math.radians(p.angle_deg)] for p in synthesis.poses])
-    _check_poses(poses)
-    dyads, extra = guidance_dyads(poses, synthesis)
-    n = len(poses)
+def pose_array(synthesis) -> np.ndarray:
+    return np.array([[p.x_um, p.y_um, math.radians(p.angle_deg)] for p in synthesis.poses])
+
+
+def _base_report(poses: np.ndarray, dyads: list[Dyad], extra: dict) -> dict:
     report: dict = {"poses": len(poses), "dyads": [d.report(poses) for d in dyads], **extra}
-    pl = poles(poses)
-    report.setdefault("poles_um", {k: (None if v is None else [float(v[0]), float(v[1])]) for k, v in pl.items()})
-    checks = []
-    if dyads:
-        err = max(d.length_error(poses) for d in dyads)
-        checks.append(check("dyad-lengths", err <= 1e-9,
-                            f"every dyad keeps its length at every pose to {err:.2g} (relative)"))
-    if n == 5:
-        report["burmester_pairs"] = len(dyads)
-        if len(dyads) < 2:
-            raise InputError(f"these five poses have {len(dyads)} real Burmester point pairs: no four-bar guides "
-                             "the body through them exactly (move a pose, or use four)", FIELD)
-    if len(dyads) < 2:
-        if n == 4 and not dyads:
-            report["fourbars"] = []
-            checks.append(check("guidance-choice", True, "four poses: the centre- and circle-point curves are in "
-                                "kinematics.curves; give two center_points_um to make a four-bar"))
-            return KinematicsResult(method="burmester-finite", prb=None, report=report, checks=checks)
-        raise InputError("a four-bar needs two dyads: give two free choices", "synthesis.center_points_um")
-    point = poses[:, :2]
-    cands = rank_fourbars(poses, dyads, point, synthesis)
-    if not cands:
-        raise InputError("all dyads share one fixed pivot: no four-bar", FIELD)
+    report.setdefault("poles_um", {k: (None if v is None else [float(v[0]), float(v[1])])
+                                   for k, v in poles(poses).items()})
+    return report
+
+
+def _result(poses, dyads: list[Dyad], cands: list[dict], report: dict, checks: list) -> KinematicsResult:
+    """The KinematicsResult of the first of the ranked four-bars `cands` (made of `dyads`)."""
+    err = max(d.length_error(poses) for d in dyads)
+    checks = [check("dyad-lengths", err <= 1e-9, f"every dyad keeps its length at every pose to {err:.2g} "
+                    "(relative)")] + checks
     report["fourbars"] = fourbars_report(cands)
     best = cands[0]
     report["chosen"] = 0
     report["driving_dyad"] = None if best["drive"] is None else best["drive"].report()
-    checks += best["checks"]
     prb = fourbar_prb(best["confs"], res=best["analysis"])
-    return KinematicsResult(method="burmester-finite", prb=prb, report=report, checks=checks)
+    return KinematicsResult(method="burmester-finite", prb=prb, report=report, checks=checks + best["checks"])
+
+
+def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
+    """The best four-bar: the spec's free choices when they fix the dyads, else the search's first."""
+    poses = pose_array(synthesis)
+    _check_poses(poses)
+    n = len(poses)
+    if searched(synthesis, n):
+        return candidates(topology, mechanism, synthesis)[0]
+    dyads, extra = guidance_dyads(poses, synthesis)
+    report = _base_report(poses, dyads, extra)
+    if n == 5:
+        report["burmester_pairs"] = len(dyads)
+        _enough_pairs(dyads)
+    if len(dyads) < 2:
+        raise InputError("a four-bar needs two dyads: give two free choices", "synthesis.center_points_um")
+    cands = rank_fourbars(poses, dyads, poses[:, :2], synthesis)
+    if not cands:
+        raise InputError("all dyads share one fixed pivot: no four-bar", FIELD)
+    return _result(poses, dyads, cands, report, [])
+
+
+def _enough_pairs(dyads):
+    if len(dyads) < 2:
+        raise InputError(f"these five poses have {len(dyads)} real Burmester point pairs: no four-bar guides "
+                         "the body through them exactly (move a pose, or use four)", FIELD)
+
+
+def searched(synthesis, n: int) -> bool:
+    """Whether memsyn searches the pivots: 2 poses without both free choices, 3 poses without either,
+    4 poses always (given centre points are a preference, snapped onto the centre-point curve)."""
+    circ, cent = synthesis.circle_points_um, synthesis.center_points_um
+    if n == 2:
+        return circ is None or cent is None
+    if n == 3:
+        return circ is None and cent is None
+    return n == 4
+
+
+# --------------------------------------------------------------------------- the search of the free pivots
+
+def candidates(topology, mechanism, synthesis) -> list[KinematicsResult]:
+    """Every four-bar the spec's free choices allow, ranked best first (memsyn_cli.kinematics.pivot_search):
+    2-3 poses without pivots: exact dyads at the lattice centres of the pivot region; 4 poses: dyads on the
+    centre-point curve (the given centre points, snapped, rank first); 5 poses: every Burmester pair."""
+    from memsyn_cli.kinematics import pivot_search as ps
+
+    poses = pose_array(synthesis)
+    _check_poses(poses)
+    n = len(poses)
+    if not searched(synthesis, n) and n != 5:
+        return [synthesize(topology, mechanism, synthesis)]
+    prefer: list[Dyad] = []
+    if n == 4:
+        dyads, prefer, extra = _curve_dyads(poses, synthesis)
+    elif n == 5:
+        dyads, extra = guidance_dyads(poses, synthesis)
+        extra["burmester_pairs"] = len(dyads)
+        _enough_pairs(dyads)
+    else:
+        dyads, extra = _lattice_dyads(poses, synthesis)
+    _, r = ps.region(poses, synthesis.pivot_region, [d.center for d in prefer])
+    pairs = ranked_pairs(poses, prefer + dyads, poses[:, :2], synthesis, r, first=len(prefer))
+    if not pairs:
+        raise InputError("no four-bar: every pair of dyads shares its fixed pivot", FIELD)
+    out = []
+    for rank, (cand, pair) in enumerate(pairs):
+        rep = _base_report(poses, list(pair), extra)
+        rep["candidate"] = {"rank": rank + 1, "measures": cand["measures"], "freedoms": freedoms(pair)}
+        moved = _moved_check(extra) if rank == 0 and prefer else []
+        out.append(_result(poses, list(pair), [{**cand, "input": 0, "output": 1}], rep, moved))
+    return out
+
+
+def freedoms(pair) -> dict:
+    """What the search chose: the pivots (input dyad first) and the moving pivots at the first pose."""
+    return {"center_points_um": [[float(v) for v in d.center] for d in pair],
+            "circle_points_um": [[float(v) for v in d.circle] for d in pair]}
+
+
+def ranked_pairs(poses, dyads: list[Dyad], point, synthesis, r: float, first: int = 0, pairs=None):
+    """Every pair of dyads, each way round, as an analysed four-bar, sorted: passing first, fewer failed
+    checks, then the pivot search's score. Pairs within the first `first` dyads (the spec's preferred
+    pivots) rank before all others."""
+    from memsyn_cli.kinematics import pivot_search as ps
+
+    out = []
+    for i, k in pairs if pairs is not None else itertools.combinations(range(len(dyads)), 2):
+        if np.hypot(*(dyads[i].center - dyads[k].center)) <= 1e-9 * max(dyads[i].length, dyads[k].length):
+            continue
+        for a, b in ((i, k), (k, i)):
+            cand = candidate(poses, dyads, a, b, point, synthesis.min_transmission_deg,
+                             synthesis.max_joint_rotation_deg)
+            m = ps.measures(cand["analysis"], dyads[a].center, dyads[b].center)
+            m["score"] = ps.score(m, r)
+            cand["measures"] = m
+            cand["key"] = (not (a < first and b < first), *cand["key"][:2], m["score"])
+            out.append((cand, (dyads[a], dyads[b])))
+    out.sort(key=lambda t: t[0]["key"])
+    return out
+
+
+def _lattice_dyads(poses: np.ndarray, synthesis) -> tuple[list[Dyad], dict]:
+    """2-3 poses: an exact dyad for every lattice centre of the pivot region; the best DYADS_KEPT kept."""
+    from memsyn_cli.kinematics import pivot_search as ps
+
+    c, r = ps.region(poses, synthesis.pivot_region)
+    rows = dyad_rows(poses)
+    W, h = ps.lattice(c, r)
+    given = synthesis.circle_points_um
+    if len(poses) == 2 and given is not None:  # each given circle point: its centre on its bisector, sampled
+        pairs = [(w, np.asarray(u, float)) for u in given for w in _on_bisector(rows, u, c, r, h)]
+        how = f"the given circle points; centres every {h:g} µm along each one's bisector inside the region"
+    elif len(poses) == 2:
+        cent = synthesis.center_points_um
+        W = W if cent is None else np.asarray(cent, float)
+        pairs = [(w, _circle_near(rows, w, poses[0, :2])) for w in W]
+        how = (f"centres on a lattice of round coordinates (step {h:g} µm) inside the region" if cent is None else
+               "the given centres") + "; each circle point the one of its line nearest the guided point"
+    else:
+        pairs = [(w, _circle_or_none(rows, w)) for w in W]
+        how = (f"centres on a lattice of round coordinates (step {h:g} µm) inside the region; each circle point "
+               "exactly, by the 2x2 linear solve")
+    scored = [(ps.dyad_score(poses, dy, r), dy) for dy in (Dyad(w, u) for w, u in pairs if u is not None)
+              if dy.length >= h]
+    kept = ps.keep_dyads(scored, 1.5 * h)
+    return kept, {"search": {"region_center_um": [float(v) for v in c], "region_radius_um": r, "lattice_step_um": h,
+                             "dyads_sampled": len(scored), "dyads_kept": len(kept), "how": how}}
+
+
+def _circle_or_none(rows, w):
+    try:
+        return circle_from_center(rows, w)
+    except ValueError:
+        return None
+
+
+def _circle_near(rows, w, p):
+    """2 poses, centre w: the circle points lie on a line (one row of the u-form); the one nearest p."""
+    A, rhs = u_system(rows, w)
+    return None if A[0] @ A[0] == 0 else project_on_line(A[0], rhs[0], p)
+
+
+def _on_bisector(rows, u, c, r: float, h: float) -> list[np.ndarray]:
+    """2 poses, circle point u: the centres on its bisector (one row of the w-form) inside the disc (c, r),
+    every h from the foot of the perpendicular from c."""
+    A, rhs = w_system(rows, u)
+    foot = project_on_line(A[0], rhs[0], c)
+    d = float(np.hypot(*(foot - c)))
+    if d > r:
+        return []
+    t_hat = np.array([-A[0, 1], A[0, 0]]) / np.hypot(*A[0])
+    half = math.sqrt(r * r - d * d)
+    return [foot + k * h * t_hat for k in range(-int(half // h), int(half // h) + 1)]
+
+
+def _curve_dyads(poses: np.ndarray, synthesis) -> tuple[list[Dyad], list[Dyad], dict]:
+    """4 poses: dyads at points of the centre-point curve inside the pivot region (the traced points, spread
+    by the lattice spacing), and the given centre points snapped onto it (the spec's preference)."""
+    from memsyn_cli.kinematics import pivot_search as ps
+
+    if synthesis.circle_points_um is not None:
+        raise InputError("four poses: give center_points_um (each snapped onto the centre-point curve)",
+                         "synthesis.circle_points_um")
+    prefer, extra = [], {}
+    if synthesis.center_points_um is not None:
+        prefer, extra = guidance_dyads(poses, synthesis)
+    else:
+        try:
+            extra["curves"] = _curves_report(four_pose_curves(poses))
+        except ValueError as exc:
+            raise InputError(str(exc), FIELD) from None
+    c, r = ps.region(poses, synthesis.pivot_region, [d.center for d in prefer])
+    rows = dyad_rows(poses)
+    pts = np.array([p for line in extra["curves"]["center"] for p in line if p is not None], float).reshape(-1, 2)
+    pts = pts[np.hypot(*(pts - c).T) <= r]
+    h = ps.nice_step(r / ps.LATTICE_STEPS)
+    scored = []
+    if len(pts):
+        U = circle_of_center(rows, pts)
+        for w, u in zip(pts, U):
+            if np.all(np.isfinite(u)):
+                w = snap_center(rows, w)  # the traced point, polished onto the cubic
+                dy = Dyad(w, circle_of_center(rows, w[None])[0])
+                if np.all(np.isfinite(dy.circle)) and dy.length >= h:
+                    scored.append((ps.dyad_score(poses, dy, r), dy))
+    kept = ps.keep_dyads(scored, 1.5 * h)
+    extra["search"] = {"region_center_um": [float(v) for v in c], "region_radius_um": r, "spacing_um": 1.5 * h,
+                       "dyads_sampled": len(scored), "dyads_kept": len(kept),
+                       "how": "points of the centre-point curve (traced exactly, line by line through a pole) "
+                              "inside the region, snapped onto the cubic; each circle point the null vector of M(w)"}
+    return kept, prefer, extra
+
+
+def _moved_check(extra: dict) -> list:
+    """4 poses with given centre points: how far each was moved onto the centre-point curve, as a check's text."""
+    moved = extra.get("center_points_snapped_um")
+    if not moved:
+        return []
+    return [check("pivots-moved", True, "the given fixed pivots are not on the four poses' centre-point curve: "
+                  "moved onto it by " + ", ".join(f"{m:.3g} µm" for m in moved)
+                  + " (kinematics.center_points_snapped_um; guidance.png draws both)")]
+
+
+def carried_pose(inp: Dyad, out: Dyad, frame0, phi: float):
+    """The body frame (x, y, θ) when the crank inp turns to the world angle phi: the coupler L-E closed on
+    the branch of the first configuration, the frame carried rigidly from frame0 (body at its first pose);
+    None where the loop does not close."""
+    from memsyn_cli.kinematics.fourbar import branch_of, circle_intersections
+
+    D, L0, E0, M = inp.center, inp.circle, out.circle, out.center
+    L = D + inp.length * np.array([math.cos(phi), math.sin(phi)])
+    both = circle_intersections(L, float(np.hypot(*(E0 - L0))), M, out.length)
+    if both is None:
+        return None
+    E = next(e for e in both if branch_of(L, e, M) == branch_of(L0, E0, M))
+    a = math.atan2(*(E - L)[::-1]) - math.atan2(*(E0 - L0)[::-1])
+    o = L + np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]]) @ (np.asarray(frame0[:2]) - L0)
+    return np.array([o[0], o[1], frame0[2] + a])
+
+
+def _crank_angle(d: Dyad, pose0, pose) -> float:
+    R, dd = displacements(np.array([pose0, pose]))
+    L = apply(R, dd, d.circle)[1] - d.center
+    return math.atan2(L[1], L[0])
+
+
+def _nearest_pose(inp: Dyad, out: Dyad, frame0, target, lo: float, hi: float, unit: float):
+    """The body frame nearest `target` (positions over unit µm, angles in rad) as the crank turns over [lo, hi]."""
+    from scipy.optimize import minimize_scalar
+
+    def cost(phi):
+        q = carried_pose(inp, out, frame0, phi)
+        return math.inf if q is None else float(np.hypot(*(q[:2] - target[:2])) ** 2 / unit ** 2
+                                                + (q[2] - target[2]) ** 2)
+    a, b = min(lo, hi), max(lo, hi)
+    r = minimize_scalar(cost, bounds=(a, b), method="bounded", options={"xatol": 1e-12 * (1 + abs(b - a))})
+    return carried_pose(inp, out, frame0, float(r.x))
+
+
+def exact_subset(n: int, reference: int) -> list[int]:
+    """The poses a refit passes exactly with its pivots fixed: all of up to three; else the first, the
+    reference and the last (the others are then where the linkage takes the body nearest them)."""
+    return list(range(n)) if n <= 3 else sorted({0, reference, n - 1})
+
+
+def refit(synthesis, poses: np.ndarray, centers, circles, reference: int, unit: float) -> KinematicsResult:
+    """The four-bar through moved poses with the same fixed pivots, input and output kept (compensation):
+    exact through `exact_subset` (2 poses: the circle point of its line nearest the old one; 3: by the 2x2
+    solve), every other pose at the linkage's body frame nearest it. Fixing the pivots keeps the linkage
+    continuous in the targets: re-snapping them onto a moved 4-pose centre-point curve moves them by
+    hundreds of µm for a 0.1 µm change of a pose when the poses are close."""
+    n = len(poses)
+    sub = exact_subset(n, reference)
+    rows = dyad_rows(poses[sub])
+    try:
+        dyads = [Dyad(w, _circle_near(rows, w, u) if len(sub) == 2 else circle_from_center(rows, w))
+                 for w, u in zip(np.asarray(centers, float), np.asarray(circles, float))]
+    except ValueError as exc:
+        raise InputError(str(exc), FIELD) from None
+    actual = poses.copy()
+    for k in range(n):
+        if k in sub:
+            continue
+        lo_k, hi_k = max(j for j in sub if j < k), min(j for j in sub if j > k)
+        lo, hi = (_crank_angle(dyads[0], poses[0], poses[j]) for j in (lo_k, hi_k))
+        hi = lo + math.remainder(hi - lo, 2 * math.pi)
+        q = _nearest_pose(dyads[0], dyads[1], poses[0], poses[k], lo, hi, unit)
+        if q is None:
+            raise InputError(f"the refitted linkage does not reach pose {k + 1}", FIELD)
+        actual[k] = q
+    cand = candidate(actual, dyads, 0, 1, actual[:, :2], synthesis.min_transmission_deg,
+                     synthesis.max_joint_rotation_deg)
+    rep = _base_report(actual, dyads, {"refit": {"exact_poses": [k + 1 for k in sub]}})
+    return _result(actual, dyads, [{**cand, "input": 0, "output": 1}], rep, [])

@@ -55,6 +55,10 @@ class Compensation(Strict):
     lengths_um: dict[str, float]  # the compensated linkage's links (undrawn, scale 1)
     K: list[float]  # its Freudenstein coefficients (R for the platform, the seed's Eq. (6))
     jacobian: list[list[float]]  # the final secant Jacobian ∂e/∂δ over the free pairs (σ·I + compliance)
+    # position tasks (memsyn_cli.kinematics.compensate_positions): the shifted targets and their shifts
+    targets: list[list[float]] = []  # per pose [x µm, y µm, θ °] / per path point [x µm, y µm], as synthesised
+    correction_um: list[list[float]] = []  # per pose / point: the synthesis's target minus the spec's (µm)
+    freedoms: dict = {}  # the free choices kept through the run (pivots, circle points)
     applied: bool  # whether the drawn device is the compensated one
     stop: str  # why the iteration stopped
 
@@ -131,6 +135,9 @@ def point_errors(p: Problem, prb, validation) -> np.ndarray:
     """The device's target error (rad) at each precision configuration, from the validation's curves."""
     from memsyn_cli.validation.analysis import roles
 
+    if not isinstance(p, Problem):  # a position task's problem measures its own errors
+        return p.point_errors(prb, validation)
+
     curves = validation.curves
     t = np.asarray(curves["input_deg"], float)
     err = curves.get("target_error_deg") or []
@@ -201,9 +208,15 @@ class Compensator:
 
 
 def compensator(spec, kin, validator) -> Compensator | None:
-    """The compensator of a synthesis (None unless it is Freudenstein's with validation on and compensation on)."""
+    """The compensator of a synthesis (None unless validation and compensation are on, and the method is
+    Freudenstein's, rigid-body guidance or the timed path)."""
     if not (spec.validation.enabled and spec.validation.compensate):
         return None
+    if kin.method in ("burmester-finite", "path-timed") and kin.prb is not None:
+        from memsyn_cli.kinematics import compensate_positions as cp
+
+        pp = cp.problem(spec, kin)
+        return Compensator(pp, lambda x: cp.resynthesise(pp, x, spec.synthesis), validator)
     p = problem(spec, {"method": kin.method, **kin.report}, kin.prb)
     if p is None:
         return None
@@ -212,6 +225,8 @@ def compensator(spec, kin, validator) -> Compensator | None:
 
 def record(p: Problem, it: Broyden, kin, scale: float, sweep: float, stop: str) -> Compensation:
     """The run's record; kin is the compensated synthesis drawn, None when the spec's own linkage was kept."""
+    if not isinstance(p, Problem):
+        return p.record(it, kin, scale, sweep, stop)
     d = np.degrees(p.shifts(it.x)) if kin is not None else np.zeros(len(p.phi))
     return Compensation(scale=scale, sweep_deg=sweep, iterations=max(0, len(it.history) - 1),
                         residual_deg=[float(v) for v in it.history], target_error_deg=it.targets,

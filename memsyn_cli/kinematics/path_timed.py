@@ -119,6 +119,12 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
     if not cands:
         raise InputError("no real four-bar passes the points with this timing", FIELD)
     cands.sort(key=lambda c: c["key"])
+    return _result(P, beta, cands, dyads_all, report)
+
+
+def _result(P, beta, cands: list[dict], dyads_all: list[Dyad], report: dict) -> KinematicsResult:
+    """The KinematicsResult of the first of the ranked four-bars (crank dyad the input), its timing checked."""
+    scale = float(np.max(np.hypot(*(P - P.mean(0)).T))) or 1.0
     report["dyads"] = [d.report() for d in dyads_all]
     report["fourbars"] = bf.fourbars_report(cands)
     best = cands[0]
@@ -146,3 +152,34 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
     checks += best["checks"]
     prb = bf.fourbar_prb(confs, res=an_best)
     return KinematicsResult(method="path-timed", prb=prb, report=report, checks=checks)
+
+
+def refit(synthesis, P: np.ndarray, centers, reference: int) -> KinematicsResult:
+    """The four-bar through moved path points with the same fixed pivots (compensation): exact through the
+    first, the reference and the last point (all of three; memsyn_cli.kinematics.burmester_finite.exact_subset),
+    the others where the coupler point is at their crank rotations. Fixed pivots keep the linkage continuous in
+    the points (re-snapping them onto the moved 4-point curves jumps by hundreds of µm here)."""
+    beta = np.radians([p.crank_deg for p in synthesis.points])
+    A0, w = (np.asarray(c, float) for c in centers)
+    sub = bf.exact_subset(len(P), reference)
+    try:
+        v = circle_from_center(crank_rows(P[sub], beta[sub]), A0)
+        poses = coupler_poses(P, beta, A0, v)  # the crank's joint at every β, exact
+        rocker = Dyad(w, circle_from_center(dyad_rows(poses[sub]), w))
+    except ValueError as exc:
+        raise InputError(str(exc), FIELD) from None
+    crank = Dyad(A0, poses[0, :2].copy())
+    actual = poses.copy()
+    for k in set(range(len(P))) - set(sub):  # the coupler's pose at the crank rotation β_k, loop closed
+        q = bf.carried_pose(crank, rocker, poses[0], math.atan2(*(poses[k, :2] - A0)[::-1]))
+        if q is None:
+            raise InputError(f"the refitted linkage does not reach point {k + 1}", FIELD)
+        actual[k] = q
+    R = rot(actual[:, 2] - actual[0, 2])
+    Pc = actual[:, :2] + np.einsum("nij,j->ni", R, P[0] - actual[0, :2])  # the coupler point carried
+    c = bf.candidate(actual, [crank, rocker], 0, 1, Pc, synthesis.min_transmission_deg,
+                     synthesis.max_joint_rotation_deg)
+    c["poses"] = actual
+    rep = {"points": len(P), "crank_deg": [float(math.degrees(b)) for b in beta],
+           "refit": {"exact_points": [k + 1 for k in sub]}}
+    return _result(Pc, beta, [c], [crank, rocker], rep)

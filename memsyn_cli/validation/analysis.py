@@ -19,6 +19,7 @@ from memsyn_cli.validation import frame as fr
 from memsyn_cli.validation.model import Contact, HingeValidation, Validation
 
 MAX_CUTS = 6  # a step whose Newton iteration fails (or jumps) is halved up to this many times
+POSITION_METHODS = ("burmester-finite", "path-timed", "burmester-infinitesimal")  # budgets in µm (and °)
 JUMP_RAD = 0.1  # a step may turn a body by at most this much more (or less) than it turns its PRB link
 
 
@@ -376,6 +377,11 @@ def measure(m: Model, samples: list[Sample], ok: bool, spec, kinematics: dict, r
         curves["target_error_um"] = [None if not np.isfinite(x) else float(x) for x in perr]
     if spec.synthesis.method == "freudenstein":
         budget["target_error_deg_max"] = spec.synthesis.max_structural_error_deg
+    elif spec.synthesis.method in POSITION_METHODS:  # issue 18: position tasks have budgets too
+        if perr is not None:
+            budget["target_error_um_max"] = spec.synthesis.max_position_error_um
+        if aerr is not None:
+            budget["target_error_deg_max"] = spec.synthesis.max_angle_error_deg
     key = "input_force_uN_max" if vs.actuation == "force" else "input_torque_uNum_max"
     v[key] = float(np.max(np.abs(lam)))
     big = np.abs(prb_load) >= 1e-3 * max(float(np.max(np.abs(prb_load))), 1e-300)
@@ -455,13 +461,33 @@ def _shapes(m: Model, samples: list[Sample], idx: list[int]) -> dict:
     return out
 
 
+def _position_check(v: Validation, budget: dict):
+    """validation-target of a position task: the guided point within max_position_error_um of every target
+    (and, for guidance, the body's angle within max_angle_error_deg), the drawn device against the spec."""
+    parts, ok = [], True
+    if v.target_error_um_max is not None:
+        lim = budget["target_error_um_max"]
+        ok = ok and v.target_error_um_max <= lim
+        parts.append(f"the drawn device's guided point misses the spec's targets by up to {v.target_error_um_max:.3g} µm "
+                     f"(budget {lim:g} µm, synthesis.max_position_error_um)")
+    if "target_error_deg_max" in budget and v.target_error_deg_max is not None:
+        lim = budget["target_error_deg_max"]
+        ok = ok and v.target_error_deg_max <= lim
+        parts.append(f"its body angle by up to {v.target_error_deg_max:.3g}° (budget {lim:g}°, "
+                     "synthesis.max_angle_error_deg)")
+    return check("validation-target", ok, f"{'; '.join(parts)} ({v.actuation}-driven; the device departs from its "
+                 f"PRB linkage by up to {v.path_error_um_max or 0:.3g} µm)")
+
+
 def _checks(v: Validation, contact_inside: bool, budget: dict, material) -> list:
     out = [check("validation-converged", v.converged,
                  f"the device reached equilibrium at all {v.steps} steps over input "
                  f"[{v.input_range_deg[0]:.2f}, {v.input_range_deg[1]:.2f}]°" if v.converged else
                  f"the device model stops converging after input [{v.input_range_deg[0]:.2f}, "
                  f"{v.input_range_deg[1]:.2f}]°: it cannot follow the linkage there (a snap or a locked joint)")]
-    if "target_error_deg_max" in budget and v.target_error_deg_max is not None:
+    if "target_error_um_max" in budget and v.target_error_um_max is not None:
+        out.append(_position_check(v, budget))
+    elif "target_error_deg_max" in budget and v.target_error_deg_max is not None:
         lim = budget["target_error_deg_max"]
         out.append(check("validation-target", v.target_error_deg_max <= lim,
                          f"the drawn device misses the spec's target by up to {v.target_error_deg_max:.3g}° "

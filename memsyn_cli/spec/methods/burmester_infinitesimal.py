@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from typing import Literal
 
-from pydantic import Field, StrictInt, model_validator
+from pydantic import Field, StrictBool, StrictInt, model_validator
 
 from memsyn_cli.spec.base import Finite, Positive, Strict, Vec2
 
@@ -23,11 +23,12 @@ class SelectSpec(Strict):
 
     near_um: Vec2 | None = None  # pick the Burmester point nearest this fixed-frame point
     index: StrictInt | None = Field(None, ge=0)  # or by its index in kinematics.burmester_points
+    ball: StrictBool = False  # or the Ball point (on the inflection circle and the cubic: a straight-line generator)
 
     @model_validator(mode="after")
     def _one(self):  # noqa: D401
-        if self.near_um is not None and self.index is not None:
-            raise ValueError("give near_um or index, not both")
+        if sum((self.near_um is not None, self.index is not None, bool(self.ball))) > 1:
+            raise ValueError("give one of near_um, index, ball")
         return self
 
 
@@ -43,6 +44,8 @@ class BurmesterInfinitesimalSpec(Strict):
     select: SelectSpec | None = None  # which Burmester point becomes B (default: nearest the coupler's midpoint)
     crank_range_deg: Positive = Field(10.0, le=90.0)  # ± crank rotation the device must make (hinge ranges, B's arc)
     arc_tolerance_um: Positive | None = None  # if given: a check that B stays this close to its circle over the range
+    max_position_error_um: Positive = 2.0  # the drawn device's B may leave its circle (the Ball point: its line) by this
+    max_angle_error_deg: Positive = 0.5  # path generation: no angle target (kept for a uniform budget section)
 
     @model_validator(mode="after")
     def _interval(self):
