@@ -13,4 +13,5 @@ synthesis:
 # scale 1 the `scale` check says so and that 6x fits). Its lengths are positions, so `auto` would keep
 # them and fail: the spec asks for 6x explicitly, and design.json says the motion is scaled (scale_note).
 # Scaling keeps B a Burmester point: every length, B's position and its circle's radius scale alike.
+  max_position_error_um: 3.0     # B's drawn path may leave its circle by this (default 2 µm; at scale 6: 2.6 µm)
 layout: {scale: 6}

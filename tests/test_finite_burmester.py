@@ -159,5 +159,7 @@ def test_two_and_four_pose_free_choices():
                                         center_points_um=[tuple(D + [1.0, 1.0]), tuple(M)]))
     for dy in res2.report["dyads"]:
         assert dy["length_error_rel"] <= 1e-12
-    with pytest.raises(InputError):
-        synthesize(None, None, _spec(poses[:3]))
+    with pytest.raises(InputError):  # both free choices for three poses over-determine the dyads
+        synthesize(None, None, _spec(poses[:3], circle_points_um=[tuple(L1)], center_points_um=[tuple(D)]))
+    searched = synthesize(None, None, _spec(poses[:3]))  # none: the pivot search's best (tests/test_position_search.py)
+    assert searched.report["candidate"]["rank"] == 1 and searched.prb is not None
