@@ -539,8 +539,9 @@ def ranked_pairs(poses, dyads: list[Dyad], point, synthesis, r: float, first: in
 
     out = []
     for i, k in pairs if pairs is not None else itertools.combinations(range(len(dyads)), 2):
-        if np.hypot(*(dyads[i].center - dyads[k].center)) <= 1e-9 * max(dyads[i].length, dyads[k].length):
-            continue
+        tiny = 1e-9 * max(dyads[i].length, dyads[k].length)
+        if min(np.hypot(*(dyads[i].center - dyads[k].center)), np.hypot(*(dyads[i].circle - dyads[k].circle))) <= tiny:
+            continue  # one fixed pivot (no ground link) or one moving pivot (no coupler): no four-bar
         for a, b in ((i, k), (k, i)):
             cand = candidate(poses, dyads, a, b, point, synthesis.min_transmission_deg,
                              synthesis.max_joint_rotation_deg)
@@ -576,7 +577,7 @@ def _lattice_dyads(poses: np.ndarray, synthesis) -> tuple[list[Dyad], dict]:
                "exactly, by the 2x2 linear solve")
     scored = [(ps.dyad_score(poses, dy, r), dy) for dy in (Dyad(w, u) for w, u in pairs if u is not None)
               if dy.length >= h]
-    kept = ps.keep_dyads(scored, 1.5 * h)
+    kept = ps.keep_dyads(scored, ps.KEEP_SPACING * r)
     return kept, {"search": {"region_center_um": [float(v) for v in c], "region_radius_um": r, "lattice_step_um": h,
                              "dyads_sampled": len(scored), "dyads_kept": len(kept), "how": how}}
 
@@ -637,7 +638,7 @@ def _curve_dyads(poses: np.ndarray, synthesis) -> tuple[list[Dyad], list[Dyad], 
                 dy = Dyad(w, circle_of_center(rows, w[None])[0])
                 if np.all(np.isfinite(dy.circle)) and dy.length >= h:
                     scored.append((ps.dyad_score(poses, dy, r), dy))
-    kept = ps.keep_dyads(scored, 1.5 * h)
+    kept = ps.keep_dyads(scored, ps.KEEP_SPACING * r)
     extra["search"] = {"region_center_um": [float(v) for v in c], "region_radius_um": r, "spacing_um": 1.5 * h,
                        "dyads_sampled": len(scored), "dyads_kept": len(kept),
                        "how": "points of the centre-point curve (traced exactly, line by line through a pole) "

@@ -12,8 +12,8 @@ an exact dyad:
   radius / LATTICE_STEPS, coordinates exact multiples of h, so a pivot a designer put on a round
   coordinate is sampled exactly), inside the disc;
 - each dyad is measured cheaply (its length against the region, the larger rotation of its two
-  joints over the poses); the DYADS_KEPT best are kept, no two closer than 1.5 h (spread over the
-  region, not clustered around one optimum), and every pair of them, each way round, is a four-bar,
+  joints over the poses); the DYADS_KEPT best are kept, no two closer than KEEP_SPACING × the radius
+  (spread over the region, not clustered around one optimum), and every pair of them, each way round, is a four-bar,
   analysed (memsyn_cli.kinematics.analysis) and ranked by `measures` / `rank_key`.
 Four poses put the centre on a cubic: there the samples are the curve's own points (traced exactly,
 line by line), not a lattice.
@@ -29,6 +29,7 @@ from memsyn_cli.kinematics.displacement import apply, displacements
 
 LATTICE_STEPS = 10  # lattice steps across the region's radius (about 300 samples in the disc)
 DYADS_KEPT = 16  # dyads kept for pairing (120 pairs, each both ways: ~0.3 s of four-bar analyses)
+KEEP_SPACING = 0.25  # kept fixed pivots are at least this fraction of the region's radius apart
 ROT_REF_DEG = 20.0  # a joint rotation this large weighs as much as links as long as the region's radius
 
 
@@ -73,8 +74,9 @@ def dyad_rotation_deg(poses: np.ndarray, w, u) -> float:
     return float(np.degrees(max(np.max(np.abs(link)), np.max(np.abs(body - link)))))
 
 
-def keep_dyads(scored: list[tuple[float, object]], spacing: float, n: int = DYADS_KEPT) -> list:
-    """The n best-scored dyads, no two fixed pivots closer than `spacing` (greedy, best first)."""
+def keep_dyads(scored: list[tuple[float, object]], spacing: float, n: int | None = None) -> list:
+    """The n (DYADS_KEPT) best-scored dyads, no two fixed pivots closer than `spacing` (greedy, best first)."""
+    n = DYADS_KEPT if n is None else n
     out = []
     for _, dy in sorted(scored, key=lambda t: t[0]):
         if all(np.hypot(*(dy.center - o.center)) >= spacing for o in out):
@@ -85,9 +87,10 @@ def keep_dyads(scored: list[tuple[float, object]], spacing: float, n: int = DYAD
 
 
 def dyad_score(poses: np.ndarray, dy, r: float) -> float:
-    """Cheap per-dyad measure (lower is better): its length over the region's radius, plus its larger
-    joint rotation over ROT_REF_DEG."""
-    return dy.length / r + dyad_rotation_deg(poses, dy.center, dy.circle) / ROT_REF_DEG
+    """Cheap per-dyad measure (lower is better): how far its length is from the region's radius (a factor
+    e away weighs 1: shorter links leave no room for their hinges and turn them further, longer ones
+    make the die larger), plus its larger joint rotation over ROT_REF_DEG."""
+    return abs(math.log(dy.length / r)) + dyad_rotation_deg(poses, dy.center, dy.circle) / ROT_REF_DEG
 
 
 def measures(res, D, M) -> dict:
@@ -100,6 +103,7 @@ def measures(res, D, M) -> dict:
         out["joint_rotation_max_deg"] = max(max(abs(v[0]), abs(v[1])) for v in res.joint_rotation_deg.values())
     L = list(res.lengths.values())
     out["link_ratio"] = max(L) / min(L)
+    out["link_min_um"] = min(L)
     if res.samples:
         s = res.samples
         pts = np.concatenate([s["L"], s["E"], [D, M]] + ([s["P"]] if "P" in s else []))
@@ -112,7 +116,9 @@ def measures(res, D, M) -> dict:
 
 def score(m: dict, r: float) -> float:
     """One number from the measures (lower is better): compactness, joint rotation, the transmission
-    angle's (and the input's dead-point distance's) shortfall below 60°, the link ratio."""
+    angle's (and the input's dead-point distance's) shortfall below 60°, the link ratio, and a link
+    shorter than half the region's radius (no room for two hinges)."""
     mu = min(m.get("transmission_min_deg") or 0.0, m.get("input_dead_point_deg", 90.0))
     return (m.get("extent_um", 0.0) / r + m.get("joint_rotation_max_deg", 0.0) / ROT_REF_DEG
-            + max(0.0, 60.0 - mu) / 30.0 + 0.1 * (m["link_ratio"] - 1.0))
+            + max(0.0, 60.0 - mu) / 30.0 + 0.1 * (m["link_ratio"] - 1.0)
+            + 4.0 * max(0.0, 1.0 - 2.0 * m["link_min_um"] / r))
