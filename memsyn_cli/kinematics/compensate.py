@@ -27,6 +27,7 @@ the Broyden iteration and the record design.json carries.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass, field
 from typing import Callable
@@ -164,8 +165,11 @@ class Broyden:
 
     @classmethod
     def start(cls, p: Problem) -> "Broyden":
+        """From σ·I (Freudenstein: the rigid part exactly), or the problem's own first Jacobian (position
+        tasks measure theirs: memsyn_cli.kinematics.compensate_positions)."""
         n = len(p.free)
-        return cls(p.sigma * np.eye(n), np.zeros(n))
+        J0 = p.start_jacobian() if hasattr(p, "start_jacobian") else None
+        return cls(p.sigma * np.eye(n) if J0 is None else J0, np.zeros(n))
 
     def observe(self, x: np.ndarray, r: np.ndarray, target_deg: float) -> None:
         """An exact evaluation r(x): the secant update from the previous one, the residual recorded."""
@@ -216,7 +220,9 @@ def compensator(spec, kin, validator) -> Compensator | None:
         from memsyn_cli.kinematics import compensate_positions as cp
 
         pp = cp.problem(spec, kin)
-        return Compensator(pp, lambda x: cp.resynthesise(pp, x, spec.synthesis), validator)
+        resynth = lambda x: cp.resynthesise(pp, x, spec.synthesis)  # noqa: E731
+        pp = dataclasses.replace(pp, probe=cp.prober(spec, kin, resynth, validator))
+        return Compensator(pp, cp.checked(spec, resynth), validator)
     p = problem(spec, {"method": kin.method, **kin.report}, kin.prb)
     if p is None:
         return None

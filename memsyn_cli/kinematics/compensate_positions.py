@@ -25,8 +25,11 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
+
+PROBE_UM = 0.5  # the step of a target (µm; its angle equivalent for angles) when the first Jacobian is measured
 
 
 @dataclass(frozen=True)
@@ -38,6 +41,30 @@ class PoseProblem:
     scale: float  # drawn / synthesised
     freedoms: dict  # the free choices kept: centre points (input, output) and circle points, or the pivots
     sigma: float = 1.0  # ∂e/∂δ of the rigid linkage: the identity
+    probe: Callable | None = None  # x -> the device's errors at the free targets (one validation), or None
+
+    def start_jacobian(self) -> np.ndarray | None:
+        """The first Jacobian ∂e/∂x, measured: the rigid part is the identity, but here the compliance moves
+        with the targets as much as the targets do (the exact synthesis through close poses changes the
+        links by several µm per µm of a target, and the hinges' translation with them: off-diagonal terms
+        near 1 were measured on specs/path_timed.yaml), so the identity start steps the wrong way. One
+        validation per free target component, each a step of PROBE_UM (or its angle equivalent); None
+        (the identity) when a probed linkage does not validate."""
+        if self.probe is None:
+            return None
+        r0 = self.probe(np.zeros(len(self.free)))
+        if r0 is None:
+            return None
+        h = PROBE_UM / self.unit_um
+        cols = []
+        for i in range(len(self.free)):
+            x = np.zeros(len(self.free))
+            x[i] = h
+            r = self.probe(x)
+            if r is None:
+                return None
+            cols.append((r - r0) / h)
+        return np.array(cols).T
 
     @property
     def dims(self) -> int:
@@ -137,3 +164,64 @@ def resynthesise(p: PoseProblem, x: np.ndarray, synthesis):
     from memsyn_cli.kinematics.path_timed import refit
 
     return refit(synthesis, tg, c, p.reference)
+
+
+class _Sizing:
+    """The hinges as the design loop first sizes and places them (its first sweep, no re-sizing)."""
+
+    def __init__(self, spec):
+        from memsyn_cli.design_loop import SWEEPS_DEG
+        from memsyn_cli.mechanics.materials import resolve
+
+        self.spec, self.material = spec, resolve(spec.material)
+        hs = spec.hinges
+        self.hspec = hs if "sweep_deg" in hs.model_fields_set else hs.model_copy(update={"sweep_deg": SWEEPS_DEG[0]})
+        self.scale = 1.0 if spec.layout.scale == "auto" else float(spec.layout.scale)
+
+    def hinges(self, prb):
+        from memsyn_cli.hinges import substitute
+
+        sp = self.spec
+        sizes = substitute.size(prb, self.material, sp.process, self.hspec, sp.layout, {}, {})
+        scaled = prb.scaled(self.scale)
+        hinges = substitute.place(scaled, sizes, self.material, sp.process)
+        return hinges, substitute.checks(hinges, self.material, scaled, self.hspec)
+
+
+def checked(spec, resynth) -> Callable:
+    """resynth, refusing (InputError) a linkage whose hinges fail their own checks (drift, range, fit: judged
+    without polygons): the design loop then halves the step (compensate.accepted, HALVINGS), where a device
+    drawn from it would only fail and end the run."""
+    from memsyn_cli.errors import InputError
+
+    sizing = _Sizing(spec)
+
+    def run(x):
+        kin = resynth(x)
+        bad = sorted({c.name + (f"[{c.location}]" if c.location else "") for c in sizing.hinges(kin.prb)[1]
+                      if not c.passed})
+        if bad:
+            raise InputError("the hinges of the linkage through the shifted targets fail " + ", ".join(bad),
+                             "synthesis")
+        return kin
+    return run
+
+
+def prober(spec, kin, resynth, validator) -> Callable:
+    """x -> the device's errors at the free targets (units of x), or None: the linkage through the shifted
+    targets, its hinges sized and placed as the design loop first sizes them, validated. No polygons: the
+    validation needs the hinges only."""
+    from memsyn_cli.errors import InputError
+
+    sizing = _Sizing(spec)
+
+    def probe(x):
+        try:
+            k = resynth(x) if np.any(x) else kin
+            v = validator(k)(sizing.scale, sizing.hinges(k.prb)[0])
+        except InputError:
+            return None
+        p = problem(spec, k)
+        r = p.point_errors(k.prb, v)[p.free]
+        return None if not np.all(np.isfinite(r)) else r
+    return probe
