@@ -512,7 +512,7 @@ def candidates(topology, mechanism, synthesis) -> list[KinematicsResult]:
         _enough_pairs(dyads)
     else:
         dyads, extra = _lattice_dyads(poses, synthesis)
-    _, r = ps.region(poses, synthesis.pivot_region, [d.center for d in prefer])
+    r = extra.get("search", {}).get("region_radius_um") or ps.region(poses, synthesis.pivot_region)[1]
     pairs = ranked_pairs(poses, prefer + dyads, poses[:, :2], synthesis, r, first=len(prefer))
     if not pairs:
         raise InputError("no four-bar: every pair of dyads shares its fixed pivot", FIELD)
@@ -627,6 +627,8 @@ def _curve_dyads(poses: np.ndarray, synthesis) -> tuple[list[Dyad], list[Dyad], 
     c, r = ps.region(poses, synthesis.pivot_region, [d.center for d in prefer])
     rows = dyad_rows(poses)
     pts = np.array([p for line in extra["curves"]["center"] for p in line if p is not None], float).reshape(-1, 2)
+    if synthesis.pivot_region.radius_um is None and len(pts):  # the curve may pass far from the poses (near-
+        r = max(r, 2.0 * float(np.min(np.hypot(*(pts - c).T))))  # translations: poles far off): reach it
     pts = pts[np.hypot(*(pts - c).T) <= r]
     h = ps.nice_step(r / ps.LATTICE_STEPS)
     scored = []
@@ -642,7 +644,8 @@ def _curve_dyads(poses: np.ndarray, synthesis) -> tuple[list[Dyad], list[Dyad], 
     extra["search"] = {"region_center_um": [float(v) for v in c], "region_radius_um": r, "spacing_um": 1.5 * h,
                        "dyads_sampled": len(scored), "dyads_kept": len(kept),
                        "how": "points of the centre-point curve (traced exactly, line by line through a pole) "
-                              "inside the region, snapped onto the cubic; each circle point the null vector of M(w)"}
+                              "inside the region (grown to twice the curve's nearest distance when the default "
+                              "holds none of it), snapped onto the cubic; each circle point the null vector of M(w)"}
     return kept, prefer, extra
 
 
