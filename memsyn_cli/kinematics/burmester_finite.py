@@ -730,3 +730,28 @@ def refit(synthesis, poses: np.ndarray, centers, circles, reference: int, unit: 
                      synthesis.max_joint_rotation_deg)
     rep = _base_report(actual, dyads, {"refit": {"exact_poses": [k + 1 for k in sub]}})
     return _result(actual, dyads, [{**cand, "input": 0, "output": 1}], rep, [])
+
+
+def centre_samples(rows: np.ndarray, c: np.ndarray, r: float) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Exact (centre, circle point) solutions of rows of (D2) with the centre in the disc (c, r): two rows
+    (three positions): every lattice centre (memsyn_cli.kinematics.pivot_search.lattice), its circle point by
+    the 2x2 solve; three rows (four): the points of their centre-point cubic, traced line by line through
+    one of its points (the disc's centre snapped onto it), each snapped, its circle point the null vector."""
+    from memsyn_cli.kinematics import pivot_search as ps
+
+    if len(rows) == 2:
+        W, _ = ps.lattice(c, r)
+        return [(w, u) for w in W if (u := _circle_or_none(rows, w)) is not None]
+    try:
+        _, pts = trace_center_curve(rows, snap_center(rows, c))
+    except ValueError:
+        return []
+    pts = pts.reshape(-1, 2)
+    pts = pts[np.all(np.isfinite(pts), axis=1)]
+    out = []
+    for w in pts[np.hypot(*(pts - c).T) <= r]:
+        w = snap_center(rows, w)
+        u = circle_of_center(rows, w[None])[0]
+        if np.all(np.isfinite(u)):
+            out.append((w, u))
+    return out

@@ -77,12 +77,15 @@ def crank_dyads(P, beta, pivot) -> list[tuple[np.ndarray, np.ndarray]]:
 
 
 def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
+    """The best four-bar: the spec's pivots (3-4 points), every one of five points' ranked, or the search's first."""
     P = np.array([[p.x_um, p.y_um] for p in synthesis.points])
     beta = np.radians([p.crank_deg for p in synthesis.points])
     n = len(P)
     for i in range(1, n):
         if abs(math.remainder(beta[i] - beta[0], 2 * math.pi)) < 1e-9:
             raise InputError(f"point {i + 1} has no crank rotation from the first", f"{FIELD}.{i}.crank_deg")
+    if searched(synthesis):
+        return candidates(topology, mechanism, synthesis)[0]
     scale = float(np.max(np.hypot(*(P - P.mean(0)).T))) or 1.0
     report: dict = {"points": n, "crank_deg": [float(math.degrees(b)) for b in beta]}
     cands, dyads_all = [], []
@@ -183,3 +186,92 @@ def refit(synthesis, P: np.ndarray, centers, reference: int) -> KinematicsResult
     rep = {"points": len(P), "crank_deg": [float(math.degrees(b)) for b in beta],
            "refit": {"exact_points": [k + 1 for k in sub]}}
     return _result(Pc, beta, [c], [crank, rocker], rep)
+
+
+# --------------------------------------------------------------------------- the search of the free pivots
+
+CRANKS_KEPT = 8  # crank dyads kept (each gives the coupler's poses); rocker dyads kept per crank: the same
+
+
+def searched(synthesis) -> bool:
+    return len(synthesis.points) < 5 and (synthesis.crank_pivot_um is None or synthesis.rocker_pivot_um is None)
+
+
+def candidates(topology, mechanism, synthesis) -> list[KinematicsResult]:
+    """Every four-bar the free pivots allow, ranked best first (memsyn_cli.kinematics.pivot_search): for 3
+    points the free pivot(s) at the lattice centres of the pivot region, for 4 on their centre-point cubics
+    (the crank's of (T1), the rocker's of the coupler poses each crank gives); each exact; the crank the
+    input (it carries the timing). 5 points: every crank dyad with every rocker Burmester pair."""
+    from memsyn_cli.kinematics import pivot_search as ps
+
+    if not searched(synthesis):
+        one = synthesize(topology, mechanism, synthesis)
+        if len(synthesis.points) < 5:
+            return [one]
+    P = np.array([[p.x_um, p.y_um] for p in synthesis.points])
+    beta = np.radians([p.crank_deg for p in synthesis.points])
+    c, r = ps.region(P, synthesis.pivot_region)
+    if len(P) == 5:
+        return _five_point_candidates(topology, mechanism, synthesis, one, P, beta)
+    rows = crank_rows(P, beta)
+    if synthesis.crank_pivot_um is not None:
+        cranks = crank_dyads(P, beta, synthesis.crank_pivot_um)
+    else:
+        cranks = [(w, u) for w, u in bf.centre_samples(rows, c, r)]
+    cranks = [(w, v) for w, v in cranks if np.hypot(*v) > 0]
+    kept = [dy for dy in ps.keep_dyads([(abs(math.log(np.hypot(*v) / r)), Dyad(np.asarray(w), np.asarray(w) + v))
+                                        for w, v in cranks], ps.KEEP_SPACING * r, CRANKS_KEPT)]
+    found = []
+    for crank in kept:
+        poses = coupler_poses(P, beta, crank.center, crank.circle - crank.center)
+        prow = dyad_rows(poses)
+        if synthesis.rocker_pivot_um is not None:
+            w = np.asarray(synthesis.rocker_pivot_um, float)
+            try:
+                w = bf.snap_center(prow, w) if len(P) == 4 else w
+                rockers = [Dyad(w, circle_from_center(prow, w))]
+            except ValueError:
+                continue
+        else:
+            rockers = ps.keep_dyads([(ps.dyad_score(poses, d, r), d) for d in
+                                     (Dyad(w, u) for w, u in bf.centre_samples(prow, c, r))
+                                     if np.hypot(*(d.center - crank.center)) > 1e-6 * r],
+                                    ps.KEEP_SPACING * r, CRANKS_KEPT)
+        dy = [crank] + rockers
+        for cand, pair in bf.ranked_pairs(poses, dy, P, synthesis, r, pairs=[(0, k) for k in range(1, len(dy))]):
+            if pair[0] is crank:
+                found.append((cand, pair, poses))
+    return _ranked(found, P, beta, c, r)
+
+
+def _ranked(found, P, beta, c, r) -> list[KinematicsResult]:
+    if not found:
+        raise InputError("no real four-bar passes the points with this timing from the searched pivots", FIELD)
+    found.sort(key=lambda t: t[0]["key"])
+    out = []
+    for rank, (cand, pair, poses) in enumerate(found):
+        rep = {"points": len(P), "crank_deg": [float(math.degrees(b)) for b in beta],
+               "search": {"region_center_um": [float(v) for v in c], "region_radius_um": r,
+                          "how": "free pivots at the lattice centres of the region (3 points) or on their "
+                                 "centre-point cubics (4 points), each dyad exact"},
+               "candidate": {"rank": rank + 1, "measures": cand["measures"], "freedoms": bf.freedoms(pair)}}
+        out.append(_result(P, beta, [{**cand, "input": 0, "output": 1, "poses": poses}], list(pair), rep))
+    return out
+
+
+def _five_point_candidates(topology, mechanism, synthesis, one, P, beta) -> list[KinematicsResult]:
+    """Five points: the four-bars the synthesis found (every crank dyad with every rocker pair), one each."""
+    fb = one.report["fourbars"]
+    if len(fb) <= 1:
+        return [one]
+    dyads = [Dyad(np.asarray(d["center_um"]), np.asarray(d["circle_um"])) for d in one.report["dyads"]]
+    out = []
+    for rank, f in enumerate(fb):
+        crank, rocker = dyads[f["input_dyad"]], dyads[f["output_dyad"]]
+        poses = coupler_poses(P, beta, crank.center, crank.circle - crank.center)
+        c = bf.candidate(poses, [crank, rocker], 0, 1, P, synthesis.min_transmission_deg,
+                         synthesis.max_joint_rotation_deg)
+        rep = {"points": len(P), "crank_deg": [float(math.degrees(b)) for b in beta],
+               "candidate": {"rank": rank + 1, "measures": {}, "freedoms": bf.freedoms((crank, rocker))}}
+        out.append(_result(P, beta, [{**c, "poses": poses}], [crank, rocker], rep))
+    return out
