@@ -48,7 +48,16 @@ def draw(design, path=None):
     pins = {p["name"]: complex(*p["xy_um"]) for p in k["pins"]}
     D, M, L, E = 0j, complex(fb.ground, 0), pins["L"], pins["E"]
     sel = k["selected_point"]
-    B, Bc, R = complex(*sel["xy_um"]), complex(*sel["center_um"]), sel["radius_um"]
+    B = complex(*sel["xy_um"])
+    line = sel.get("center_um") is None  # the Ball point: its osculating circle is a straight line
+    if line:
+        t_hat = np.exp(1j * math.radians(sel["line_direction_deg"]))
+        dev_of = lambda z: np.abs(((z - B) * np.conj(t_hat)).imag)  # noqa: E731
+        what = "its tangent line"
+    else:
+        Bc, R = complex(*sel["center_um"]), sel["radius_um"]
+        dev_of = lambda z: np.abs(np.abs(z - Bc) - R)  # noqa: E731
+        what = "its circle"
     B_uv = complex(*sel["coupler_uv_um"])
     C = complex(*k["velocity_pole_um"])
     ic = k["inflection_circle"]
@@ -117,11 +126,20 @@ def draw(design, path=None):
 
     # B's coupler curve and its approximating circle (an arc of it: the centre is usually far away)
     ax.plot(Bpath.real, Bpath.imag, color="tab:blue", lw=2.5, label=f"path of B, crank {k['crank_angle_deg']:g}° ± {math.degrees(wide):.0f}°")
-    a0 = np.angle(B - Bc)
-    span = 1.5 * np.max(np.abs(np.angle((Bpath - Bc) / (B - Bc)))) + 0.02
-    arc = cut(Bc + R * np.exp(1j * (a0 + np.linspace(-span, span, 200))))
-    ax.plot(arc[:, 0], arc[:, 1], color="tab:blue", lw=1, ls="--", label=f"circle: centre ({Bc.real:.0f}, {Bc.imag:.0f}) µm, R = {R:.0f} µm")
-    if inside(Bc):
+    if line:
+        half = 1.2 * float(np.max(np.abs(Bpath - B)))
+        seg = cut(B + t_hat * np.linspace(-half, half, 50))
+        ax.plot(seg[:, 0], seg[:, 1], color="tab:blue", lw=1, ls="--",
+                label=f"tangent line at the Ball point B ({sel['line_direction_deg']:.1f}°)")
+    else:
+        a0 = np.angle(B - Bc)
+        span = 1.5 * np.max(np.abs(np.angle((Bpath - Bc) / (B - Bc)))) + 0.02
+        arc = cut(Bc + R * np.exp(1j * (a0 + np.linspace(-span, span, 200))))
+        ax.plot(arc[:, 0], arc[:, 1], color="tab:blue", lw=1, ls="--",
+                label=f"circle: centre ({Bc.real:.0f}, {Bc.imag:.0f}) µm, R = {R:.0f} µm")
+    if line:
+        pass
+    elif inside(Bc):
         ax.plot(Bc.real, Bc.imag, "x", color="tab:blue", ms=9)
     else:
         u = (Bc - B) / abs(Bc - B)
@@ -140,7 +158,8 @@ def draw(design, path=None):
     ax.grid(alpha=0.25)
     ax.set_xlabel("x (µm)")
     ax.set_ylabel("y (µm)")
-    ax.set_title(f"{design.name}: inflection circle, cubic of stationary curvature, Burmester point B\n"
+    ax.set_title(f"{design.name}: inflection circle, cubic of stationary curvature, "
+                 f"{'Ball' if line else 'Burmester'} point B\n"
                  f"four-bar {dims['crank']:g}/{dims['coupler']:g}/{dims['rocker']:g}/{dims['frame']:g} µm, "
                  f"{branch} assembly", fontsize=10)
     ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2, fontsize=8, framealpha=0.9)
@@ -148,9 +167,9 @@ def draw(design, path=None):
     # right: radial deviation from the circle along the exact path, log-log, both crank directions
     t = np.geomspace(1e-3, rng, 60)
     for sgn, ls in ((1, "-"), (-1, "--")):
-        dev = np.abs(np.abs(coupler_path(fb, phi0 + sgn * t, branch, B_uv) - Bc) - R)
+        dev = dev_of(coupler_path(fb, phi0 + sgn * t, branch, B_uv))
         ax2.loglog(np.degrees(t), np.maximum(dev, 1e-13), color="tab:blue", ls=ls,
-                   label=f"B vs its circle, crank {'+' if sgn > 0 else '−'}")
+                   label=f"B vs {what}, crank {'+' if sgn > 0 else '−'}")
     # a generic neighbour (B moved 5 % of the inflection-circle diameter) vs its own osculating circle
     from memsyn_cli.kinematics import invariants as I
 
@@ -162,14 +181,15 @@ def draw(design, path=None):
     ax2.loglog(np.degrees(t), np.maximum(devG, 1e-13), color="0.5", label="generic nearby point vs its osculating circle")
     ref = t / rng
     ax2.loglog(np.degrees(t), np.maximum(devG[-1] * ref**3, 1e-13), color="k", lw=0.9, ls=":", label="∝ t³")
-    dB = np.abs(np.abs(coupler_path(fb, np.array([phi0 + rng]), branch, B_uv) - Bc) - R)[0]
+    dB = dev_of(coupler_path(fb, np.array([phi0 + rng]), branch, B_uv))[0]
     ax2.loglog(np.degrees(t), np.maximum(dB * ref**5, 1e-13), color="tab:cyan", lw=1.2, ls=":", label="∝ t⁵")
     ax2.axhline(1e-3, color="tab:red", lw=0.6)
     ax2.text(np.degrees(t[0]), 1.3e-3, "1 nm", color="tab:red", fontsize=8)
     ax2.set_ylim(1e-13, None)
     ax2.set_xlabel("crank rotation t (deg)")
-    ax2.set_ylabel("radial deviation from the circle (µm)")
-    ax2.set_title(f"fourth-order contact: B stays within {sel['arc_deviation_max_um'] * 1e3:.2g} nm of its circle\n"
+    ax2.set_ylabel(f"deviation from {what} (µm)")
+    ax2.set_title(("the Ball point: an inflection point of stationary curvature" if line else "fourth-order contact")
+                  + f": B stays within {sel['arc_deviation_max_um'] * 1e3:.2g} nm of {what}\n"
                   f"over ±{k['crank_range_deg']:g}° of crank (floor ≈ double-precision round-off)", fontsize=10)
     ax2.grid(alpha=0.25, which="both")
     ax2.legend(loc="upper center", bbox_to_anchor=(0.5, -0.09), ncol=2, fontsize=8)

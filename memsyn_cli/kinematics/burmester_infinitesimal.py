@@ -146,6 +146,13 @@ def _point_record(p: CirclePoint, L: complex, E: complex) -> dict:
     return rec
 
 
+def _ball_record(ball: CirclePoint, inv, L: complex, E: complex) -> dict:
+    rec = _point_record(ball, L, E)
+    tangent = np.exp(1j * inv.gamma) * ball.canonical * 1j  # path tangent ⟂ pole ray (fixed frame)
+    rec["line_direction_deg"] = math.degrees(math.atan2(tangent.imag, tangent.real))
+    return rec
+
+
 def _select(points: tuple[CirclePoint, ...], sel) -> int:
     if sel is not None and sel.index is not None:
         if sel.index >= len(points):
@@ -199,19 +206,30 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
 
     inv = an.inv
     L, E = inv.L, inv.E
-    k_sel = _select(an.burmester, synthesis.select)
-    B = an.burmester[k_sel]
+    ball_sel = synthesis.select is not None and synthesis.select.ball
+    if ball_sel and an.ball is None:
+        raise InputError(f"no Ball point at crank angle {ang}° (the cubic meets the inflection circle only at the "
+                         "pole here)", "synthesis.select.ball")
+    k_sel = "ball" if ball_sel else _select(an.burmester, synthesis.select)
+    B = an.ball if ball_sel else an.burmester[k_sel]
     B_uv = coupler_uv(L, E, B.xy)
-    if B.centre is None or B.radius is None:  # a degenerate linkage: B's circle is a line
+    if not ball_sel and (B.centre is None or B.radius is None):  # a degenerate linkage: B's circle is a line
         raise InputError("the selected Burmester point's circle has its centre at infinity (degenerate four-bar "
                          "dimensions); choose other dimensions or another point", "synthesis.fourbar_um")
 
-    # B's exact path over the crank range and its deviation from the circle (an evaluation, not a fit)
+    # B's exact path over the crank range and its deviation from the circle, or for the Ball point from its
+    # tangent line (an evaluation, not a fit)
     phis = phi0 + rng * np.linspace(-1.0, 1.0, 81)
     path = coupler_path(fb, phis, branch, B_uv)
-    dev = np.abs(np.abs(path - B.centre) - B.radius)
+    if ball_sel:
+        t_hat = np.exp(1j * inv.gamma) * B.canonical * 1j
+        t_hat /= abs(t_hat)
+        dev = np.abs(((path - B.xy) * np.conj(t_hat)).imag)
+        arc_deg = 0.0
+    else:
+        dev = np.abs(np.abs(path - B.centre) - B.radius)
+        arc_deg = math.degrees(abs(np.angle((path[-1] - B.centre) / (path[0] - B.centre))))
     max_dev = float(dev.max())
-    arc_deg = math.degrees(abs(np.angle((path[-1] - B.centre) / (path[0] - B.centre))))
 
     burm = []
     for i, p in enumerate(an.burmester):
@@ -220,20 +238,17 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
         rec.update(eq8_residual=inv_mod.cubic_residual(inv, p.canonical),
                    eq9_residual=float(kap[2] / kap[0]))  # (d²κ/dτ²)/κ: dimensionless
         burm.append(rec)
-    selected = {"index": k_sel, "name": "B", **burm[k_sel],
-                "arc_deviation_max_um": max_dev, "arc_span_deg": arc_deg}
+    sel_rec = _ball_record(an.ball, inv, L, E) if ball_sel else burm[k_sel]
+    selected = {"index": k_sel, "name": "B", **sel_rec, "arc_deviation_max_um": max_dev, "arc_span_deg": arc_deg}
+    if ball_sel:
+        selected.update(center_um=None, radius_um=None)
     pins = []
     for name, p, pivot, rad in (("L", an.pins[0], 0j, fb.input), ("E", an.pins[1], complex(fb.ground, 0.0), fb.output)):
         rec = _point_record(p, L, E)
         rec.update(name=name, ground_pivot="D" if name == "L" else "M", pivot_um=_xy(pivot), link_length_um=rad,
                    eq8_residual=inv_mod.cubic_residual(inv, p.canonical))
         pins.append(rec)
-    ball = []
-    if an.ball is not None:
-        rec = _point_record(an.ball, L, E)
-        tangent = np.exp(1j * inv.gamma) * an.ball.canonical * 1j  # path tangent ⟂ pole ray (fixed frame)
-        rec["line_direction_deg"] = math.degrees(math.atan2(tangent.imag, tangent.real))
-        ball.append(rec)
+    ball = [] if an.ball is None else [_ball_record(an.ball, inv, L, E)]
     centre_if = inv.to_fixed(0.5j * inv.b2)
     k = range(len(inv.canon))
     report = {
@@ -288,9 +303,10 @@ def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
               f"L and E are roots of the Burmester quartic; their Euler–Savary centres hit D and M within {pin_err:.2e} µm",
               "coupler"),
         check("burmester.arc", tol is None or max_dev <= tol,
-              f"B {tuple(round(v, 3) for v in _xy(B.xy))} µm stays within {max_dev:.3g} µm of its circle "
-              f"(R = {B.radius:.1f} µm) over ±{synthesis.crank_range_deg}° of crank"
-              + ("" if tol is None else f" (tolerance {tol} µm)"), "B"),
+              f"B {tuple(round(v, 3) for v in _xy(B.xy))} µm stays within {max_dev:.3g} µm of its "
+              + ("tangent line (the Ball point)" if ball_sel else f"circle (R = {B.radius:.1f} µm)")
+              + f" over ±{synthesis.crank_range_deg}° of crank" + ("" if tol is None else f" (tolerance {tol} µm)"),
+              "B"),
     ]
     return KinematicsResult(method="burmester-infinitesimal", prb=prb, report=report, checks=checks)
 
@@ -403,3 +419,34 @@ def coupler_arm(prb) -> dict:
     out["why"] = ("the straight arm would cross the output link's swept area over the motion: bent around it "
                   f"through {len(best) - 2} waypoint(s), {margin:.3g} µm clear")
     return out
+
+
+def candidates(topology, mechanism, synthesis) -> list[KinematicsResult]:
+    """Every real point the cubic offers at the chosen crank angle as B: each real Burmester point (a circle
+    with fourth-order contact) and the Ball point (a line with fourth-order contact), ranked by B's distance
+    from the linkage (the coupler's midpoint: the shortest rigid arm)."""
+    from memsyn_cli.spec.methods.burmester_infinitesimal import SelectSpec
+
+    first = synthesize(topology, mechanism, synthesis)
+    rep = first.report
+    ang = rep["crank_angle_deg"]
+    choices = [{"index": i} for i in range(len(rep["burmester_points"]))]
+    choices += [{"ball": True}] if rep["ball_points"] else []
+    syn = synthesis.model_copy(update={"crank_angle_deg": float(ang)})
+    out = []
+    for ch in choices:
+        try:
+            k = synthesize(topology, mechanism, syn.model_copy(update={"select": SelectSpec(**ch)}))
+        except InputError:
+            continue
+        L, E = (complex(*k.prb.configurations[k.prb.reference][j]) for j in "LE")
+        arm = abs(complex(*k.report["selected_point"]["xy_um"]) - 0.5 * (L + E))
+        out.append((arm, ch, k))
+    out.sort(key=lambda t: t[0])
+    ranked = []
+    for rank, (arm, ch, k) in enumerate(out):
+        rep = {**k.report, "candidate": {"rank": rank + 1, "freedoms": {"point": "ball" if ch.get("ball") else
+                                                                         f"burmester_points[{ch['index']}]"},
+                                         "measures": {"arm_um": arm}}}
+        ranked.append(k.model_copy(update={"report": rep}))
+    return ranked or [first]

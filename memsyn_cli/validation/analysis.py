@@ -323,6 +323,10 @@ def targets(spec, kinematics: dict, m: Model, r: Roles, scale: float, samples: l
     if sel.get("center_um") is not None and sel.get("radius_um") is not None:  # an arc generator
         c = scale * np.asarray(sel["center_um"], float)
         return None, np.abs(np.hypot(*(P - c).T) - scale * float(sel["radius_um"]))
+    if sel.get("line_direction_deg") is not None:  # the Ball point: a straight-line generator
+        a = math.radians(sel["line_direction_deg"])
+        d = P - scale * np.asarray(sel["xy_um"], float)
+        return None, np.abs(d[:, 1] * math.cos(a) - d[:, 0] * math.sin(a))
     return None, None
 
 
