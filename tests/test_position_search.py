@@ -124,3 +124,50 @@ def test_five_poses_every_burmester_pair():
     assert len(cands) == k * (k - 1)  # every pair, each way round
     assert any(np.allclose(sorted(map(tuple, c.report["candidate"]["freedoms"]["center_points_um"])),
                            sorted([D0, M0]), atol=1e-6) for c in cands)
+
+
+def test_timed_path_three_points_pivots_searched():
+    from memsyn_cli.kinematics import path_timed as pt
+    from memsyn_cli.spec.methods.path_timed import PathTimedSpec
+
+    pts = [(433.2938, 236.5666, 0.0), (341.9684, 248.2664, 24.0), (292.0364, 244.209, 36.0)]
+    s = PathTimedSpec(method="path-timed", points=[{"x_um": x, "y_um": y, "crank_deg": b} for x, y, b in pts],
+                      pivot_region={"radius_um": 700.0})
+    cands = pt.candidates(None, None, s)
+    assert len(cands) > 10 and pt.synthesize(None, None, s).report["candidate"]["rank"] == 1
+    for c in cands:  # independent: the linkage's own configurations through the points at their crank rotations
+        confs = c.prb.configurations
+        a0 = math.atan2(confs[0]["L"][1] - confs[0]["D"][1], confs[0]["L"][0] - confs[0]["D"][0])
+        for conf, (x, y, b) in zip(confs, pts):
+            assert math.dist(conf["P"], (x, y)) <= 1e-9 * 500
+            a = math.atan2(conf["L"][1] - conf["D"][1], conf["L"][0] - conf["D"][0])
+            assert math.remainder(a - a0 - math.radians(b), 2 * math.pi) == pytest.approx(0.0, abs=1e-9)
+            for p, q in (("D", "L"), ("L", "E"), ("E", "M"), ("L", "P"), ("E", "P")):
+                assert math.dist(conf[p], conf[q]) == pytest.approx(math.dist(confs[0][p], confs[0][q]), rel=1e-9)
+
+
+def test_the_ball_point_a_straight_line_generator():
+    from memsyn_cli.kinematics import burmester_infinitesimal as bi
+    from memsyn_cli.kinematics.fourbar import Fourbar
+    from memsyn_cli.spec.methods.burmester_infinitesimal import BurmesterInfinitesimalSpec
+
+    base = dict(method="burmester-infinitesimal", fourbar_um={"crank": 45.0, "coupler": 140.0, "rocker": 200.0,
+                                                              "frame": 260.0}, crank_angle_deg=70.0)
+    s = BurmesterInfinitesimalSpec(**base, select={"ball": True})
+    k = bi.synthesize(None, type("M", (), {"ground_um": None})(), s)
+    sel = k.report["selected_point"]
+    ic = k.report["inflection_circle"]
+    B = complex(*sel["xy_um"])
+    assert abs(abs(B - complex(*ic["center_um"])) - ic["diameter_um"] / 2) <= 1e-9 * ic["diameter_um"]
+    assert sel["center_um"] is None and sel["index"] == "ball"
+    # convergence: the deviation from the tangent line falls as t^4 (third-order contact), from the exact path
+    fb = Fourbar(ground=260.0, input=45.0, coupler=140.0, output=200.0)
+    t_hat = np.exp(1j * math.radians(sel["line_direction_deg"]))
+    uv = complex(*sel["coupler_uv_um"])
+    dev = [abs(((bi.coupler_path(fb, np.radians([70.0 + h]), "open", uv)[0] - B) * np.conj(t_hat)).imag)
+           for h in (0.5, 1.0)]
+    assert math.log2(dev[1] / dev[0]) > 3.8
+    cands = bi.candidates(None, type("M", (), {"ground_um": None})(), BurmesterInfinitesimalSpec(**base))
+    arms = [c.report["candidate"]["measures"]["arm_um"] for c in cands]
+    assert arms == sorted(arms) and len(cands) == len(k.report["burmester_points"]) + len(k.report["ball_points"])
+    assert any(c.report["candidate"]["freedoms"]["point"] == "ball" for c in cands)
