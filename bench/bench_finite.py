@@ -1,5 +1,6 @@
 """Finite-position synthesis: the exact 5-pose Burmester solve, side by side with pylinkage's
-grid search (optional bench extra: `pip install pylinkage`)."""
+grid search (optional bench extra: `pip install pylinkage`); the pivot search of the position tasks
+(issue 18): candidates per example spec and the time to rank them."""
 
 from __future__ import annotations
 
@@ -83,3 +84,57 @@ CASES = [
 if _peer_available():
     CASES.append(Case(name="finite: burmester 5-pose pylinkage 1.3 grid search (peer)", run=pylinkage_run, repeat=3,
                       note=pylinkage_note))
+
+
+def _spec(path: str, **syn):
+    from memsyn_cli.spec.design import DesignSpec
+    from memsyn_cli.spec.loader import load
+
+    spec, _ = load(path, DesignSpec)
+    return spec.synthesis.model_copy(update=syn) if syn else spec.synthesis
+
+
+def _search(path: str, **syn):
+    from memsyn_cli.kinematics import method_module
+
+    s = _spec(path, **syn)
+    return lambda: method_module(s.method).candidates(None, None, s)
+
+
+def _search_note(cands) -> str:
+    ok = sum(all(c.passed for c in k.checks) for k in cands)
+    return f"{len(cands)} candidates ({ok} pass their linkage checks), each exact"
+
+
+def pylinkage_three_run():
+    """pylinkage's motion generation through the first three poses (its candidate linkages)."""
+    from pylinkage.synthesis import motion_generation
+
+    return motion_generation([(float(x), float(y), float(t)) for x, y, t in POSES[:3]])
+
+
+def pylinkage_three_note(result) -> str:
+    return f"{len(getattr(result, 'solutions', []) or [])} candidate linkages"
+
+
+def _peer_three():
+    try:
+        from pylinkage.synthesis import motion_generation  # noqa: F401
+        return pylinkage_three_run
+    except ImportError:
+        return None
+
+
+CASES += [
+    Case(name="finite: 3-pose pivot search (guidance_3pose: lattice, exact dyads, ranked pairs)",
+         run=_search("specs/guidance_3pose.yaml"), repeat=3, note=_search_note, peer=_peer_three(),
+         peer_name="pylinkage motion_generation"),
+    Case(name="finite: 4-pose search along the centre-point curve (guidance_4pose, pivots preferred)",
+         run=_search("specs/guidance_4pose.yaml"), repeat=3, note=_search_note),
+    Case(name="finite: 5-pose every Burmester pair as candidates (guidance_5pose)",
+         run=_search("specs/guidance_5pose.yaml"), repeat=3, note=_search_note),
+    Case(name="path-timed: 3-point pivot search (path_timed's points 1, 3, 4; no pivots)",
+         run=_search("specs/path_timed.yaml", points=_spec("specs/path_timed.yaml").points[::2][:1]
+                     + _spec("specs/path_timed.yaml").points[2:], crank_pivot_um=None, rocker_pivot_um=None),
+         repeat=3, note=_search_note),
+]
