@@ -68,3 +68,13 @@ def test_without_compensation_the_same_device_misses():
     e = _errors(d)
     assert e[:, 0].max() > 2.0 or e[:, 1].max() > 0.5
     assert not next(c for c in d.checks if c.name == "validation-target").passed
+
+
+def test_the_new_keys_survive_a_design_json_round_trip(design):
+    from memsyn_cli.design import Design
+
+    back = Design.model_validate_json(design.model_dump_json())
+    assert back.kinematics["candidate"] == design.kinematics["candidate"]
+    assert back.kinematics["search"]["lattice_step_um"] == design.kinematics["search"]["lattice_step_um"]
+    assert back.compensation.targets == design.compensation.targets
+    assert back.spec["synthesis"]["max_position_error_um"] == 2.0

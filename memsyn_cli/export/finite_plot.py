@@ -97,14 +97,15 @@ def guidance_figure(design, path=None):
     kin = design.kinematics
     spec = design.spec.get("synthesis", {})
     poses = [(p["x_um"], p["y_um"], math.radians(p["angle_deg"])) for p in spec.get("poses", [])]
-    fig = figure(figsize=(8, 7), dpi=130)
+    fig = figure(figsize=(11, 7), dpi=130)
     ax = fig.subplots()
-    fig.subplots_adjust(left=0.1, right=0.97, bottom=0.08, top=0.93)
+    fig.subplots_adjust(left=0.08, right=0.62, bottom=0.08, top=0.93)
     pts = np.array([p[:2] for p in poses]) if poses else np.zeros((1, 2))
     curves = kin.get("curves")
     poles = [p for p in (curves or {}).get("poles_um", {}).values() if p is not None]
     dy_pts = [q for dy in kin.get("dyads", []) for q in (dy["center_um"], dy["circle_um"])]
-    box = box_of(_view(pts, design), poles, dy_pts, pad=0.15)
+    given = spec.get("center_points_um") or [] if kin.get("center_points_snapped_um") else []
+    box = box_of(_view(pts, design), poles, dy_pts, given, pad=0.15)
     if curves:
         c1 = c2 = False
         for line in curves["center"]:
@@ -123,13 +124,16 @@ def guidance_figure(design, path=None):
             q = np.array(quad + quad[:1])
             ax.plot(q[:, 0], q[:, 1], ":", color="tab:purple", lw=1.0, label="pole quadrilateral P12-P23-P34-P14")
     names = _dyad_names(design)
+    comp = getattr(design, "compensation", None)
+    label = ("the synthesis's dyads (the drawn linkage is compensated): centre ▲, circle ○" if comp is not None
+             and comp.applied else "other dyads: centre ▲, circle ○ (by index)")
     others = False
     for i, dy in enumerate(kin.get("dyads", [])):
         c, u = dy["center_um"], dy["circle_um"]
         mine = i in names
         ax.plot([c[0], u[0]], [c[1], u[1]], color="0.5", lw=0.8)
         ax.plot(*c, "^", color="tab:blue", ms=6, mfc="none",
-                label=None if (mine or others) else "other dyads: centre ▲, circle ○ (by index)")
+                label=None if (mine or others) else label)
         ax.plot(*u, "o", color="tab:green", ms=5, mfc="none")
         if not mine:
             others = True
@@ -137,6 +141,7 @@ def guidance_figure(design, path=None):
             ax.text(u[0], u[1], f" {i}", fontsize=7, color="tab:green")
     _linkage_and_curve(ax, design.prb, "chosen four-bar D-L-E-M", "coupler curve of the guided point", box,
                        color="tab:orange", lw=0.8, ls="-.")
+    _moved(ax, given, kin)
     _poses(ax, poses, 0.05 * max(box[1] - box[0], box[3] - box[2]))
     n = len(poses)
     title = f"rigid-body guidance, {n} poses"
@@ -144,8 +149,20 @@ def guidance_figure(design, path=None):
         title += f": {kin.get('burmester_pairs', 0)} real Burmester pairs (exact)"
     elif curves and design.prb is None:
         title += ": centre-point and circle-point curves (give two centre points to make a four-bar)"
+    if kin.get("candidate"):
+        title += f": searched pivots, candidate #{kin['candidate']['rank']}"
     ax.set_title(title, fontsize=10)
-    return _finish(ax, box, fig, path)
+    return _finish(ax, box, fig, path, outside=True)
+
+
+def _moved(ax, given, kin) -> None:
+    """Four poses: the spec's fixed pivots, and the arrow to where the centre-point curve put them."""
+    moved = kin.get("center_points_snapped_um") or []
+    for k, (g, m) in enumerate(zip(given, moved)):
+        w = kin["dyads"][k]["center_um"]
+        ax.plot(*g, "x", color="tab:red", ms=8, mew=1.6, ls="none",
+                label=f"given fixed pivot {k + 1} ({g[0]:g}, {g[1]:g}) µm: moved {m:.3g} µm onto the curve")
+        ax.annotate("", xy=tuple(w), xytext=tuple(g), arrowprops=dict(arrowstyle="->", color="tab:red", lw=1.0))
 
 
 def path_figure(design, path=None):
@@ -172,14 +189,17 @@ def _view(pts, design) -> np.ndarray:
     return np.vstack(keep)
 
 
-def _finish(ax, box, fig, path):
+def _finish(ax, box, fig, path, outside: bool = False):
     set_box(ax, box)
     ax.set_xlabel("x (µm)")
     ax.set_ylabel("y (µm)")
     ax.grid(alpha=0.3)
     for t in ax.texts:
         t.set_clip_on(True)
-    ax.legend(fontsize=7, loc="best", framealpha=0.85)
+    if outside:  # beside the axes: nothing of the data under it
+        ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0), framealpha=0.85)
+    else:
+        ax.legend(fontsize=7, loc="best", framealpha=0.85)
     return save(fig, path)
 
 

@@ -558,10 +558,10 @@ def _lattice_dyads(poses: np.ndarray, synthesis) -> tuple[list[Dyad], dict]:
     """2-3 poses: an exact dyad for every lattice centre of the pivot region; the best DYADS_KEPT kept."""
     from memsyn_cli.kinematics import pivot_search as ps
 
-    c, r = ps.region(poses, synthesis.pivot_region)
+    given = synthesis.circle_points_um
+    c, r = ps.region(poses, synthesis.pivot_region, given or ())  # 2 poses: the given moving pivots inside too
     rows = dyad_rows(poses)
     W, h = ps.lattice(c, r)
-    given = synthesis.circle_points_um
     if len(poses) == 2 and given is not None:  # each given circle point: its centre on its bisector, sampled
         pairs = [(w, np.asarray(u, float)) for u in given for w in _on_bisector(rows, u, c, r, h)]
         how = f"the given circle points; centres every {h:g} µm along each one's bisector inside the region"
