@@ -171,3 +171,14 @@ def test_the_ball_point_a_straight_line_generator():
     arms = [c.report["candidate"]["measures"]["arm_um"] for c in cands]
     assert arms == sorted(arms) and len(cands) == len(k.report["burmester_points"]) + len(k.report["ball_points"])
     assert any(c.report["candidate"]["freedoms"]["point"] == "ball" for c in cands)
+
+
+def test_two_poses_circle_points_along_the_given_centres_lines():
+    s = spec(POSES[:2], center_points_um=[tuple(TRUTH[0][0]), tuple(TRUTH[1][0])])
+    cands = bf.candidates(None, None, s)
+    rows = dyad_rows(bf.pose_array(s))
+    assert cands
+    for c in cands[:20]:
+        for dy in c.report["dyads"]:
+            assert abs(row_residual(rows, dy["center_um"], dy["circle_um"])[0]) <= 1e-9 * dy["length_um"] ** 2
+            assert any(np.allclose(dy["center_um"], t[0]) for t in TRUTH)  # the given fixed pivots kept

@@ -559,18 +559,21 @@ def _lattice_dyads(poses: np.ndarray, synthesis) -> tuple[list[Dyad], dict]:
     from memsyn_cli.kinematics import pivot_search as ps
 
     given = synthesis.circle_points_um
-    c, r = ps.region(poses, synthesis.pivot_region, given or ())  # 2 poses: the given moving pivots inside too
+    prefer = list(given or ()) + list(synthesis.center_points_um or ())  # 2 poses: the given pivots inside too
+    c, r = ps.region(poses, synthesis.pivot_region, prefer)
     rows = dyad_rows(poses)
     W, h = ps.lattice(c, r)
+    cent = synthesis.center_points_um
     if len(poses) == 2 and given is not None:  # each given circle point: its centre on its bisector, sampled
-        pairs = [(w, np.asarray(u, float)) for u in given for w in _on_bisector(rows, u, c, r, h)]
+        pairs = [(w, np.asarray(u, float)) for u in given for w in _on_line(*w_system(rows, u), c, r, h)]
         how = f"the given circle points; centres every {h:g} µm along each one's bisector inside the region"
+    elif len(poses) == 2 and cent is not None:  # each given centre: its circle point on a line, sampled
+        pairs = [(np.asarray(w, float), u) for w in cent for u in _on_line(*u_system(rows, w), c, r, h)]
+        how = f"the given centres; circle points every {h:g} µm along each one's circle-point line inside the region"
     elif len(poses) == 2:
-        cent = synthesis.center_points_um
-        W = W if cent is None else np.asarray(cent, float)
         pairs = [(w, _circle_near(rows, w, poses[0, :2])) for w in W]
-        how = (f"centres on a lattice of round coordinates (step {h:g} µm) inside the region" if cent is None else
-               "the given centres") + "; each circle point the one of its line nearest the guided point"
+        how = (f"centres on a lattice of round coordinates (step {h:g} µm) inside the region; each circle point "
+               "the one of its line nearest the guided point")
     else:
         pairs = [(w, _circle_or_none(rows, w)) for w in W]
         how = (f"centres on a lattice of round coordinates (step {h:g} µm) inside the region; each circle point "
@@ -595,10 +598,10 @@ def _circle_near(rows, w, p):
     return None if A[0] @ A[0] == 0 else project_on_line(A[0], rhs[0], p)
 
 
-def _on_bisector(rows, u, c, r: float, h: float) -> list[np.ndarray]:
-    """2 poses, circle point u: the centres on its bisector (one row of the w-form) inside the disc (c, r),
-    every h from the foot of the perpendicular from c."""
-    A, rhs = w_system(rows, u)
+def _on_line(A, rhs, c, r: float, h: float) -> list[np.ndarray]:
+    """2 poses: the points of the line A[0]·x = rhs[0] (one row of (D2): the bisector of a given circle point,
+    or the circle-point line of a given centre) inside the disc (c, r), every h from the foot of the
+    perpendicular from c."""
     foot = project_on_line(A[0], rhs[0], c)
     d = float(np.hypot(*(foot - c)))
     if d > r:
