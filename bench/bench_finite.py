@@ -107,19 +107,17 @@ def _search_note(cands) -> str:
 
 
 def pylinkage_three_run():
-    """pylinkage's motion generation through the first three poses (its candidate linkages)."""
-    from pylinkage.synthesis import motion_generation
+    """pylinkage's 3-pose motion generation (samples of its circle-point curve paired) through guidance_3pose."""
+    from pylinkage.synthesis._types import Pose
+    from pylinkage.synthesis.motion_generation import motion_generation_3_poses
 
-    return motion_generation([(float(x), float(y), float(t)) for x, y, t in POSES[:3]])
-
-
-def pylinkage_three_note(result) -> str:
-    return f"{len(getattr(result, 'solutions', []) or [])} candidate linkages"
+    s = _spec("specs/guidance_3pose.yaml")
+    return motion_generation_3_poses([Pose(p.x_um, p.y_um, math.radians(p.angle_deg)) for p in s.poses])
 
 
 def _peer_three():
     try:
-        from pylinkage.synthesis import motion_generation  # noqa: F401
+        from pylinkage.synthesis.motion_generation import motion_generation_3_poses  # noqa: F401
         return pylinkage_three_run
     except ImportError:
         return None
