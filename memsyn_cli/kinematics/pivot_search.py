@@ -13,8 +13,9 @@ an exact dyad:
   coordinate is sampled exactly), inside the disc;
 - each dyad is measured cheaply (its length against the region, the larger rotation of its two
   joints over the poses); the DYADS_KEPT best are kept, no two closer than KEEP_SPACING × the radius
-  (spread over the region, not clustered around one optimum), and every pair of them, each way round, is a four-bar,
-  analysed (memsyn_cli.kinematics.analysis) and ranked by `measures` / `rank_key`.
+  (spread over the region, not clustered around one optimum), and every pair of them, each way round, is
+  a four-bar, analysed (memsyn_cli.kinematics.analysis) and ranked by `measures` / `score`.
+A sampled pivot is exact, but whether a given four-bar's pivots are *kept* depends on this ranking.
 Four poses put the centre on a cubic: there the samples are the curve's own points (traced exactly,
 line by line), not a lattice.
 """
@@ -30,12 +31,12 @@ from memsyn_cli.kinematics.displacement import apply, displacements
 LATTICE_STEPS = 10  # lattice steps across the region's radius (about 300 samples in the disc)
 DYADS_KEPT = 16  # dyads kept for pairing (120 pairs, each both ways: ~0.3 s of four-bar analyses)
 KEEP_SPACING = 0.25  # kept fixed pivots are at least this fraction of the region's radius apart
-ROT_REF_DEG = 20.0  # a joint rotation this large weighs as much as links as long as the region's radius
+ROT_REF_DEG = 20.0  # a joint rotation this large weighs as much as a link e times off the region's radius
 
 
 def region(points: np.ndarray, spec_region, prefer=()) -> tuple[np.ndarray, float]:
     """(centre, radius) of the pivot search: the spec's, or about the points' centroid at 2 × their extent
-    (grown to hold any preferred pivots the spec gives)."""
+    (grown to hold any pivots the spec gives as preferences or fixed choices)."""
     pts = np.asarray(points, float)[:, :2]
     c = pts.mean(0) if spec_region.center_um is None else np.asarray(spec_region.center_um, float)
     ext = max(float(np.max(np.hypot(*(pts[:, None] - pts[None]).transpose(2, 0, 1)))), 1e-9)
