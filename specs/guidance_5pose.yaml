@@ -12,7 +12,9 @@ synthesis:
   - {x_um: 251.968396, y_um: 525.686596, angle_deg: 26.171661}
   - {x_um: 221.217294, y_um: 528.396906, angle_deg: 24.93883}
   - {x_um: 188.029686, y_um: 526.312896, angle_deg: 24.052132}
-  max_position_error_um: 5.0   # the drawn device's budget (default 2 µm / 0.5°: this linkage's device misses
-  max_angle_error_deg: 1.2     # it by 4.3 µm / 1.08°; see docs/finite-synthesis.md, position budgets)
+# The default budgets (synthesis.max_position_error_um 2, max_angle_error_deg 0.5) are met after compliance
+# compensation on DRIE: on RIE's 10 µm trench the 240 µm crank cannot hold the larger hinges the compensated
+# linkage asks for (uncompensated RIE: 4.3 µm / 1.08°). docs/finite-synthesis.md, position budgets.
+process: {etch: drie, depth_um: 50}
 layout:
   scale: auto    # a task of positions: auto keeps the poses as given (scale 1) or fails

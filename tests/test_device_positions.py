@@ -36,7 +36,17 @@ def test_drawn_through_the_given_positions(cli, tmp_path, name):
     assert d["scale"] == 1 and not d["motion_scaled"] and d["scale_note"] is None
     (point,) = d["prb"]["points_um"]
     drawn = np.array([c[point] for c in d["prb"]["configurations"]]) * d["scale"]
-    assert np.max(np.hypot(*(drawn - given).T)) <= 0.01
+    comp = d.get("compensation") or {}
+    if comp.get("applied"):  # compensated (issue 18): the linkage through the shifted targets, the device through
+        # the given positions within the spec's budget (its validated coupler point re-evaluated here)
+        assert np.max(np.hypot(*(drawn - np.array(comp["targets"])[:, :2]).T)) <= 0.01
+        c = d["validation"]["curves"]
+        t, dev = np.asarray(c["input_deg"]), np.asarray(c["point"]["device"])
+        idx = [int(np.argmin(np.abs(t - r))) for r in d["prb"]["joints"]["D"]["rotation_deg"]]
+        budget = yaml.safe_load((ROOT / "specs" / name).read_text())["synthesis"].get("max_position_error_um", 2.0)
+        assert np.max(np.hypot(*(dev[idx] - given).T)) <= budget
+    else:
+        assert np.max(np.hypot(*(drawn - given).T)) <= 0.01
     marker = [p for p in d["layout"]["layers"]["marker"]["polygons"] if p["tag"] == f"point:{point}"]
     c = Polygon(marker[0]["exterior"]).centroid
     ref = given[d["prb"]["reference"]]
@@ -53,6 +63,7 @@ def _tiny(name: str, factor: float) -> str:
         if key in spec["synthesis"]:
             spec["synthesis"][key] = [v * factor for v in spec["synthesis"][key]]
     spec["synthesis"].pop("center_points_um", None)
+    spec.pop("process", None)  # the default RIE (guidance_5pose itself is drawn on DRIE since issue 18)
     return yaml.safe_dump(spec)
 
 
@@ -74,7 +85,9 @@ def test_auto_never_rescales_positions(cli, tmp_path):
 def test_explicit_scale_on_positions_says_so(cli, tmp_path):
     """A number the spec gives is honoured on a task of positions, and the outputs say the motion is scaled."""
     spec = tmp_path / "scaled.yaml"
-    spec.write_text(_tiny("guidance_5pose.yaml", 0.5).replace("scale: auto", "scale: 2"))
+    body = yaml.safe_load(_tiny("guidance_5pose.yaml", 0.5).replace("scale: auto", "scale: 2"))
+    body["synthesis"].update(max_position_error_um=5.0, max_angle_error_deg=1.2)  # the note, not the budget, here
+    spec.write_text(yaml.safe_dump(body))
     code, out, _ = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json")
     assert code == 0, out
     d = json.loads((tmp_path / "out" / "guidance_5pose" / "design.json").read_text())

@@ -14,8 +14,10 @@ from memsyn_cli.spec.loader import load
 
 
 def _run(path, **syn):
+    """The spec with its synthesis keys updated, on the default RIE, uncompensated: the device as synthesised."""
     spec, _ = load(path, DesignSpec)
     d = spec.model_dump(exclude_unset=True)
+    d.pop("process", None)
     d["synthesis"].update(syn)
     d["validation"] = {**d.get("validation", {}), "compensate": False}
     return run(DesignSpec.model_validate(d))

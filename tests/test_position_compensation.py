@@ -78,3 +78,20 @@ def test_the_new_keys_survive_a_design_json_round_trip(design):
     assert back.kinematics["search"]["lattice_step_um"] == design.kinematics["search"]["lattice_step_um"]
     assert back.compensation.targets == design.compensation.targets
     assert back.spec["synthesis"]["max_position_error_um"] == 2.0
+
+
+@pytest.fixture(scope="module", params=["specs/guidance_4pose.yaml", "specs/guidance_5pose.yaml"])
+def example(request):
+    spec, _ = load(request.param, DesignSpec)
+    return run(spec)
+
+
+def test_guidance_examples_meet_the_default_budgets_after_compensation(example):
+    d = example
+    syn = d.spec["synthesis"]
+    assert syn["max_position_error_um"] == 2.0 and syn["max_angle_error_deg"] == 0.5  # the defaults
+    assert all(c.passed for c in d.checks), [c.name for c in d.checks if not c.passed]
+    e = _errors(d)  # independent: the validated device's coupler against the spec's poses
+    assert e[:, 0].max() <= 2.0 and e[:, 1].max() <= 0.5
+    c = d.compensation
+    assert c is not None and c.applied and c.residual_deg[-1] < c.residual_deg[0]

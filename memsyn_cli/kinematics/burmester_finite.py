@@ -731,7 +731,8 @@ def refit(synthesis, poses: np.ndarray, centers, circles, reference: int, unit: 
         actual[k] = q
     cand = candidate(actual, dyads, 0, 1, actual[:, :2], synthesis.min_transmission_deg,
                      synthesis.max_joint_rotation_deg)
-    rep = _base_report(actual, dyads, {"refit": {"exact_poses": [k + 1 for k in sub]}})
+    rep = _base_report(actual, dyads, {"refit": {"exact_poses": [k + 1 for k in sub],
+                                                 "poses": [[float(x), float(y), math.degrees(t)] for x, y, t in actual]}})
     return _result(actual, dyads, [{**cand, "input": 0, "output": 1}], rep, [])
 
 

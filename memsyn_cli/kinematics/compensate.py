@@ -57,7 +57,8 @@ class Compensation(Strict):
     K: list[float]  # its Freudenstein coefficients (R for the platform, the seed's Eq. (6))
     jacobian: list[list[float]]  # the final secant Jacobian ∂e/∂δ over the free pairs (σ·I + compliance)
     # position tasks (memsyn_cli.kinematics.compensate_positions): the shifted targets and their shifts
-    targets: list[list[float]] = []  # per pose [x µm, y µm, θ °] / per path point [x µm, y µm], as synthesised
+    targets: list[list[float]] = []  # per pose [x µm, y µm, θ °] / per path point [x µm, y µm] the linkage passes
+    # (the shifted targets where the re-synthesis is exact, its nearest pose elsewhere)
     correction_um: list[list[float]] = []  # per pose / point: the synthesis's target minus the spec's (µm)
     freedoms: dict = {}  # the free choices kept through the run (pivots, circle points)
     applied: bool  # whether the drawn device is the compensated one

@@ -120,6 +120,11 @@ class PoseProblem:
 
         x = it.x if kin is not None else np.zeros(len(self.free))
         tg = self.shifted(x)
+        fit = (kin.report.get("refit") or {}) if kin is not None else {}
+        if fit:  # what the linkage passes: the shifted targets where exact, its nearest pose elsewhere
+            tg = np.array(fit.get("poses") or fit["points"], float)
+            if self.dims == 3:
+                tg[:, 2] = np.radians(tg[:, 2])
         d = tg - self.targets
         return Compensation(
             method=f"broyden-secant on the {'pose targets' if self.kind == 'guidance' else 'path points'}, exact "

@@ -184,7 +184,7 @@ def refit(synthesis, P: np.ndarray, centers, reference: int) -> KinematicsResult
                      synthesis.max_joint_rotation_deg)
     c["poses"] = actual
     rep = {"points": len(P), "crank_deg": [float(math.degrees(b)) for b in beta],
-           "refit": {"exact_points": [k + 1 for k in sub]}}
+           "refit": {"exact_points": [k + 1 for k in sub], "points": [[float(x), float(y)] for x, y in Pc]}}
     return _result(Pc, beta, [c], [crank, rocker], rep)
 
 
