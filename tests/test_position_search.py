@@ -84,16 +84,19 @@ def test_the_generating_fourbars_dyads_are_sampled_exactly(monkeypatch):
         (L["ground"], L["input"], L["coupler"], L["output"]) == pytest.approx((100, 90, 100, 80), rel=1e-9)
 
 
-def test_two_poses_centres_on_the_bisectors():
-    s = spec(POSES[:2], circle_points_um=[tuple(TRUTH[0][1]), tuple(TRUTH[1][1])],
+@pytest.mark.parametrize("given", [1, 0])  # 1: the moving pivots given (centres on their bisectors); 0: the fixed
+def test_two_poses_one_free_parameter_per_dyad(given):  # pivots given (circle points along their lines)
+    key = ("center_points_um", "circle_points_um")[given]
+    s = spec(POSES[:2], **{key: [tuple(TRUTH[0][given]), tuple(TRUTH[1][given])]},
              pivot_region={"center_um": (50.0, 0.0), "radius_um": 150.0})
     cands = bf.candidates(None, None, s)
     rows = dyad_rows(bf.pose_array(s))
     assert cands
-    for c in cands[:20]:
+    for c in cands[:20]:  # each dyad on its one row of (D2), the given end kept
         for dy in c.report["dyads"]:
             assert abs(row_residual(rows, dy["center_um"], dy["circle_um"])[0]) <= 1e-9 * dy["length_um"] ** 2
-            assert any(np.allclose(dy["circle_um"], t[1]) for t in TRUTH)  # the given moving pivots kept
+            end = dy["circle_um"] if given else dy["center_um"]
+            assert any(np.allclose(end, t[given]) for t in TRUTH)
 
 
 def test_four_poses_the_preference_ranks_first_and_its_move_is_reported():
@@ -171,14 +174,3 @@ def test_the_ball_point_a_straight_line_generator():
     arms = [c.report["candidate"]["measures"]["arm_um"] for c in cands]
     assert arms == sorted(arms) and len(cands) == len(k.report["burmester_points"]) + len(k.report["ball_points"])
     assert any(c.report["candidate"]["freedoms"]["point"] == "ball" for c in cands)
-
-
-def test_two_poses_circle_points_along_the_given_centres_lines():
-    s = spec(POSES[:2], center_points_um=[tuple(TRUTH[0][0]), tuple(TRUTH[1][0])])
-    cands = bf.candidates(None, None, s)
-    rows = dyad_rows(bf.pose_array(s))
-    assert cands
-    for c in cands[:20]:
-        for dy in c.report["dyads"]:
-            assert abs(row_residual(rows, dy["center_um"], dy["circle_um"])[0]) <= 1e-9 * dy["length_um"] ** 2
-            assert any(np.allclose(dy["center_um"], t[0]) for t in TRUTH)  # the given fixed pivots kept
