@@ -13,5 +13,9 @@ synthesis:
   center_points_um:
   - [10.0, -6.0]
   - [650.0, 8.0]
+# The default budgets (synthesis.max_position_error_um 2, max_angle_error_deg 0.5) are met after compliance
+# compensation on DRIE: on RIE's 10 µm trench the 240 µm crank cannot hold the larger hinges the compensated
+# linkage asks for (uncompensated RIE: 4.3 µm / 1.08°). docs/finite-synthesis.md, position budgets.
+process: {etch: drie, depth_um: 50}
 layout:
   scale: auto    # a task of positions: auto keeps the poses as given (scale 1) or fails
