@@ -412,7 +412,8 @@ def measure(m: Model, samples: list[Sample], ok: bool, spec, kinematics: dict, r
         sep = np.array([np.hypot(*(m.bodies.world(s.state.q, pa, J) - m.bodies.world(s.state.q, pb, J)))
                         for s in samples])
         gap = (h.pin_radius_um + h.gap_um) - h.pin_radius_um - sep
-        gaps_all[h.joint] = gap
+        if h.profiles:  # a hinge without conjugate profiles (multi-beam) has no pin to meet a socket
+            gaps_all[h.joint] = gap
         peak = [float(strains[:, m.device.slices[k]].max()) for k in ks]
         k = ks[int(np.argmax(peak))]  # the beam that strains most: its strain along the beam is reported
         es = strains[:, m.device.slices[k]]
@@ -424,13 +425,13 @@ def measure(m: Model, samples: list[Sample], ok: bool, spec, kinematics: dict, r
             joint=h.joint, rotation_deg_range=(float(np.degrees(th.min())), float(np.degrees(th.max()))),
             prb_rotation_deg_range=(float(np.degrees(th_prb.min())), float(np.degrees(th_prb.max()))),
             peak_strain=float(es.max()), center_drift_um_max=float(drift.max()) if len(drift) else None,
-            min_gap_um=float(gap.min()), joint_separation_um_max=float(sep.max()), peak_step=i_pk,
+            min_gap_um=float(gap.min()) if h.profiles else h.gap_um, joint_separation_um_max=float(sep.max()), peak_step=i_pk,
             strain_along_beam=es[i_pk].tolist(), beam_s_um=s_mid.tolist()))
     curves["gap_um"] = {j: g.tolist() for j, g in gaps_all.items()}
     curves["peak_strain"] = strains.max(1).tolist()
     v["hinges"] = hv
     v["peak_strain_max"] = float(strains.max())
-    v["min_gap_um"] = float(min(g.min() for g in gaps_all.values()))
+    v["min_gap_um"] = float(min((g.min() for g in gaps_all.values()), default=min(h.gap_um for h in m.hinges)))
     # first contact, marching out from the drawn configuration (index of the drawn one: t = 0)
     i0 = int(np.argmin(np.abs(t)))
     order = sorted(range(len(t)), key=lambda i: (abs(t[i]), i))
