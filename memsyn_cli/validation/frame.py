@@ -21,7 +21,7 @@ solved by Newton on (q, λ) with the exact tangent [[K − Σ λ_i H_i, −Gᵀ]
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -218,6 +218,7 @@ class State:
     nodes: np.ndarray  # (n_nodes, 3) node displacements (u_x, u_y, θ)
     iterations: int
     dlam_du: np.ndarray | None = None  # exact derivative of the actuator loads along the drivers
+    contact: object | None = None  # memsyn_cli.validation.contact.ContactState, with contacts
 
 
 @dataclass
@@ -225,8 +226,15 @@ class Device:
     bodies: Bodies
     beams: list[BeamLink]
     drivers: list[Constraint]
+    contacts: list = field(default_factory=list)  # memsyn_cli.validation.contact.PinSocket: bearing pins
 
     def __post_init__(self):
+        if self.contacts:
+            from memsyn_cli.validation import contact as ct
+
+            self.pairs = ct.Pairs(self.bodies, self.contacts)
+        else:
+            self.pairs = None
         nb = self.bodies.n
         X, owner, free, E_a, E_b, slices, meshes = [], [], [], [], [], [], []
         nfree = 0
@@ -377,21 +385,29 @@ class Device:
         A = csc_matrix((vals, (rows, cols)), shape=(nq + nc, nq + nc))
         return r, A, st, U
 
-    def solve(self, u, q0, lam0, tol: float = 1e-10, max_iter: int = 30):
+    def solve(self, u, q0, lam0, tol: float = 1e-10, max_iter: int = 30, prev: State | None = None,
+              load: np.ndarray | None = None):
         """Equilibrium with the drivers at u, Newton from (q0, λ0); None if it does not converge.
 
         Each Newton system is solved by static condensation: every beam's inner nodes are
         eliminated (one batched dense solve per group of equal beams), leaving the bodies' dofs and
         the multipliers. Converged when a correction is below tol (µm over the device's size, and
-        rad): Newton is quadratic, so what is left after it is of the order of its square."""
+        rad): Newton is quadratic, so what is left after it is of the order of its square.
+
+        `prev`: the previous converged state of a quasi-static march, where the friction of the contacts
+        measures its sliding from (and their forces start from); without it, the drawn configuration.
+        `load`: a constant generalized force on the bodies' dofs (3 per body: a force at the body's
+        reference point and a torque), on top of the drivers."""
         q, lam = np.array(q0, float), np.array(lam0, float)
         u = np.asarray(u, float)
         nq = self.nq
         wscale = np.ones(nq) / self.Lc
         wscale[2::3] = 1.0
+        if self.pairs is not None:
+            return self._solve_contact(u, q, lam, tol, max_iter, prev, load, wscale)
         for it in range(1, max_iter + 1):
             try:
-                dq, dlam, dlam_du = self._newton_step(q, lam, u)
+                dq, dlam, dlam_du = self._newton_step(q, lam, u, load)[:3]
             except np.linalg.LinAlgError:
                 return None
             if not (np.all(np.isfinite(dq)) and np.all(np.isfinite(dlam))):
@@ -405,8 +421,35 @@ class Device:
                 return State(q, lam, st.N, st.M1, st.M2, U, it, dlam_du)
         return None
 
-    def _newton_step(self, q, lam, u):
-        """(dq, dλ, dλ/du) of one Newton step, by static condensation of the beams' inner nodes."""
+    def _solve_contact(self, u, q, lam, tol, max_iter, prev, load, wscale):
+        """`solve` with bearing contacts: Newton on the primal–dual active set (memsyn_cli.validation.contact).
+        Converged when a correction is below tol with the active set unchanged over it."""
+        pr, nB = self.pairs, 3 * self.bodies.n
+        ref = pr.reference(None if prev is None else prev.q, nB)
+        z = np.c_[prev.contact.N, prev.contact.tau] if prev is not None and prev.contact is not None else np.zeros((pr.n, 2))
+        last = None
+        for it in range(1, max_iter + 1):
+            geo = pr.evaluate(q, nB, ref)
+            mode, sign = pr.modes(geo, z)
+            key = (tuple(mode), tuple(sign))
+            if last is not None and key == last[0] and last[1] <= tol:
+                _, st, U, _ = self.internal(q, tangent=False)
+                return State(q, lam, st.N, st.M1, st.M2, U, it, last[2], pr.state(geo, z, mode))
+            try:
+                dq, dlam, dlam_du, dz = self._newton_step(q, lam, u, load, pr.blocks(geo, z, mode, sign, nB))
+            except np.linalg.LinAlgError:
+                return None
+            if not (np.all(np.isfinite(dq)) and np.all(np.isfinite(dlam)) and np.all(np.isfinite(dz))):
+                return None
+            q += dq
+            lam += dlam
+            z = pr.update(z, dz, mode, sign)
+            last = (key, float(np.max(np.abs(dq) * wscale, initial=0.0)) if it > 1 else np.inf, dlam_du)
+        return None
+
+    def _newton_step(self, q, lam, u, load=None, contact=None):
+        """(dq, dλ, dλ/du, dz) of one Newton step, by static condensation of the beams' inner nodes;
+        `contact`: the contacts' blocks (K, r, columns, rows, rhs: contact.Pairs.blocks), dz their unknowns."""
         U, a, Rr = self.nodes(q)
         st = self.el.evaluate_pairs(self.X[self.ea] + U[self.ea, :2], self.X[self.eb] + U[self.eb, :2],
                                     U[self.ea, 2], U[self.eb, 2])
@@ -444,14 +487,24 @@ class Device:
             fB += (Tt @ fc[:, :, None]).sum(0)[:, 0]
             saved.append((gr, W, T))
         g, G, H = self.cdrv.evaluate(q, nB)
-        A = np.zeros((nB + nc, nB + nc))
+        mc = 0 if contact is None else len(contact[4])
+        A = np.zeros((nB + nc + mc, nB + nc + mc))
         A[:nB, :nB] = S - np.diag(lam @ H)
-        A[:nB, nB:] = -G.T
-        A[nB:, :nB] = G
-        rhs = np.zeros((nB + nc, 1 + nc))
+        A[:nB, nB:nB + nc] = -G.T
+        A[nB:nB + nc, :nB] = G
+        rhs = np.zeros((nB + nc + mc, 1 + nc))
         rhs[:nB, 0] = -(fB - G.T @ lam)
-        rhs[nB:, 0] = -(g - u)
-        rhs[nB:, 1:] = np.eye(nc)
+        if load is not None:
+            rhs[:nB, 0] += load
+        rhs[nB:nB + nc, 0] = -(g - u)
+        rhs[nB:nB + nc, 1:] = np.eye(nc)
+        if contact is not None:
+            K, r, cols, rows, rc = contact
+            A[:nB, :nB] += K
+            A[:nB, nB + nc:] = cols
+            A[nB + nc:, :nB] = rows
+            rhs[:nB, 0] -= r
+            rhs[nB + nc:, 0] = rc
         x = np.linalg.solve(A, rhs)
         xB = x[:nB, 0]
         dq = np.zeros(self.nq)
@@ -460,7 +513,7 @@ class Device:
             xe = T @ xB  # (B, 6)
             xI = -(W[:, :, 6] + (W[:, :, :6] @ xe[:, :, None])[:, :, 0])
             dq[gr["qI"].ravel()] = xI.ravel()
-        return dq, x[nB:, 0], x[nB:, 1:]
+        return dq, x[nB:nB + nc, 0], x[nB:nB + nc, 1:], x[nB + nc:, 0]
 
     def energy(self, st: State) -> float:
         """Strain energy of every beam at a state."""

@@ -1,0 +1,322 @@
+"""The conjugate surfaces as a bearing: a unilateral pin–socket contact with Coulomb friction between two
+rigid bodies of the whole-device model (memsyn_cli.validation.frame.Device).
+
+The seed's hinge ("Functional Synthesis of a New Class of Micro Electro-Mechanical Systems", §4.1, Fig. 5)
+pairs the curved beam with two conjugate profiles about the joint J: a disc of radius r_p on the pin link and
+a concave arc of radius r_s = r_p + g on the socket link; in the conjugate-surfaces flexure hinge the beam is
+the spring and the pair carries load when it closes, a contact "whose contact depends on load conditions"
+(Verotti, Crescenzi, Balucani, Belfiore, J. Mech. Des. 137(1) 012301, 2015).
+
+Geometry. c = x_pin(J) − x_socket(J), the pin's centre seen from the socket's (both material points at J);
+ρ = |c|, n = c/ρ, t = ẑ × n. The penetration h = ρ − g (the contact asks h ≤ 0), the contact point on both
+circles along n. The socket exists only over its drawn arc (`PinSocket.arcs`, read off the drawn concave
+profile, see `socket_arcs`): where n, seen in the socket link's frame, falls in the window the pin arm passes
+through, there is nothing to bear on (the pin leaves through the window and the contact is open).
+
+Sliding. The arc-length coordinate of the contact point on the pin, r_p (φ − θ_pin), less the one on the
+socket, r_s (φ − θ_socket), with φ = atan2(c): s = −g φ − r_p θ_pin + r_s θ_socket, an exact function of the
+state (pure rolling of the pin in its socket is s = const). Its gradient at ρ = g is the virtual work of a
+tangential force at the contact point, so one multiplier τ along t is the friction force on the pin.
+
+Laws, exact (no penalty): the normal force N ≥ 0, h ≤ 0, N h = 0; the friction |τ| ≤ μ N, stick (Δs = 0 since
+the previous converged state) or slip (τ = μ N sign Δs), solved by the primal–dual active set (semi-smooth
+Newton on the complementarity functions N − max(0, N + c_n h) and τ − proj_[−μN, μN](τ + c_n Δs), Alart &
+Curnier 1991, Hüeber & Wohlmuth 2005). c_n (`PinSocket.scale`, a stiffness) only steers which set is tried;
+the converged state satisfies the laws exactly, the penetration to Newton's tolerance.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from memsyn_cli.validation import frame as fr
+
+INACTIVE, STICK, SLIP = 0, 1, 2
+TWO_PI = 2 * math.pi
+
+
+@dataclass(frozen=True)
+class PinSocket:
+    """One joint's pin and socket: the bodies (index or fr.GROUND), J in the drawn frame, both radii, the
+    socket's arcs as (start, sweep) in rad in the socket link's drawn frame, μ, and c_n in µN/µm."""
+
+    joint: str
+    pin: int
+    socket: int
+    centre_um: tuple[float, float]
+    r_pin_um: float
+    r_socket_um: float
+    arcs: tuple[tuple[float, float], ...]
+    friction: float
+    scale: float
+
+    @property
+    def gap_um(self) -> float:
+        return self.r_socket_um - self.r_pin_um
+
+    def on_socket(self, angle: float) -> bool:
+        """Whether a contact direction (socket frame, rad) meets the drawn concave arc."""
+        return any((angle - a0) % TWO_PI <= sw for a0, sw in self.arcs)
+
+
+@dataclass(frozen=True)
+class ContactState:
+    """Per contact at a converged state (arrays over the device's contacts)."""
+
+    N: np.ndarray  # normal force on the pin, µN (≥ 0)
+    tau: np.ndarray  # friction force on the pin along t = ẑ × n, µN (|τ| ≤ μN)
+    gap: np.ndarray  # g − |c|, µm: the clearance left (< 0 only where no socket is drawn: the window)
+    angle: np.ndarray  # contact direction n in the socket link's frame, rad
+    slip: np.ndarray  # Δs since the previous state, µm (sliding of the pin's surface on the socket's)
+    mode: np.ndarray  # INACTIVE | STICK | SLIP
+
+
+class Pairs:
+    """A device's contacts compiled: their geometry at a state, the active set, and the Newton blocks."""
+
+    def __init__(self, bodies: fr.Bodies, contacts: list[PinSocket]):
+        self.contacts = list(contacts)
+        cs = [fr.pin(k.joint, k.socket, k.pin, k.centre_um, ax) for k in self.contacts for ax in (0, 1)]
+        self.compiled = fr.Compiled(bodies, cs)  # c = x_pin(J) − x_socket(J), both components
+        self.g = np.array([k.gap_um for k in self.contacts])
+        self.rp = np.array([k.r_pin_um for k in self.contacts])
+        self.rs = np.array([k.r_socket_um for k in self.contacts])
+        self.mu = np.array([k.friction for k in self.contacts])
+        self.cn = np.array([k.scale for k in self.contacts])
+        self.n = len(self.contacts)
+
+    def geometry(self, q: np.ndarray, nB: int):
+        """c (k, 2), ∇c (k, 2, nB), θ-Hessians of c (k, 2, nB), and each contact's socket angle θ_socket."""
+        g, G, H = self.compiled.evaluate(q, nB)
+        th_s = np.array([0.0 if k.socket == fr.GROUND else q[3 * k.socket + 2] for k in self.contacts])
+        th_p = np.array([0.0 if k.pin == fr.GROUND else q[3 * k.pin + 2] for k in self.contacts])
+        return g.reshape(-1, 2), G.reshape(-1, 2, nB), H.reshape(-1, 2, nB), th_p, th_s
+
+    def reference(self, prev_q: np.ndarray | None, nB: int) -> np.ndarray:
+        """(φ, θ_pin, θ_socket, known-φ) of the previous state, the origin of this step's sliding. From the
+        drawn configuration when there is none; a centred pin (c = 0) has no φ: its first touch is radial."""
+        q = np.zeros(nB) if prev_q is None else prev_q
+        c, _, _, tp, ts = self.geometry(q, nB)
+        rho = np.hypot(c[:, 0], c[:, 1])
+        known = rho > 1e-9 * np.maximum(self.g, 1e-300)
+        return np.c_[np.arctan2(c[:, 1], c[:, 0]), tp, ts, known]
+
+    def evaluate(self, q: np.ndarray, nB: int, ref: np.ndarray):
+        """Per contact: h, ∇h, ∇²h, Δs, ∇s, ∇²s, the socket angle (the Hessians dense, nB × nB)."""
+        c, Gc, Hc, tp, ts = self.geometry(q, nB)
+        out = []
+        for k, ps in enumerate(self.contacts):
+            rho = max(float(np.hypot(*c[k])), 1e-12 * ps.gap_um)  # a centred pin: no direction, no contact
+            n = c[k] / rho
+            t = np.array([-n[1], n[0]])
+            phi = math.atan2(c[k, 1], c[k, 0])
+            h = rho - ps.gap_um
+            dh = n @ Gc[k]
+            P = (np.eye(2) - np.outer(n, n)) / rho
+            d2h = Gc[k].T @ P @ Gc[k] + np.diag(n @ Hc[k])
+            x, y = c[k]
+            Hphi = np.array([[2 * x * y, y * y - x * x], [y * y - x * x, -2 * x * y]]) / rho ** 4
+            dphi = t @ Gc[k] / rho
+            d2phi = Gc[k].T @ Hphi @ Gc[k] + np.diag(t @ Hc[k] / rho)
+            e = np.zeros((2, nB))
+            for row, body in ((0, ps.pin), (1, ps.socket)):
+                if body != fr.GROUND:
+                    e[row, 3 * body + 2] = 1.0
+            dphi_step = (phi - ref[k, 0] + math.pi) % TWO_PI - math.pi if ref[k, 3] else 0.0
+            ds = -ps.gap_um * dphi_step - ps.r_pin_um * (tp[k] - ref[k, 1]) + ps.r_socket_um * (ts[k] - ref[k, 2])
+            grad_s = -ps.gap_um * dphi - ps.r_pin_um * e[0] + ps.r_socket_um * e[1]
+            out.append((h, dh, d2h, ds, grad_s, -ps.gap_um * d2phi, (phi - ts[k]) % TWO_PI))
+        return out
+
+    def modes(self, geo, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The active set at an iterate (q, z = [(N, τ)]): INACTIVE / STICK / SLIP and the slip's sign."""
+        mode = np.zeros(self.n, int)
+        sign = np.zeros(self.n)
+        for k, (h, _, _, ds, _, _, ang) in enumerate(geo):
+            N, tau = z[k]
+            Nhat = N + self.cn[k] * h
+            if Nhat <= 0 or not self.contacts[k].on_socket(ang):
+                continue
+            trial = tau + self.cn[k] * ds
+            if self.mu[k] > 0 and abs(trial) <= self.mu[k] * Nhat:
+                mode[k] = STICK
+            else:
+                mode[k], sign[k] = SLIP, math.copysign(1.0, trial)
+        return mode, sign
+
+    def blocks(self, geo, z, mode, sign, nB: int):
+        """The contact terms of one Newton system on (dq_B, dλ, dz_active): stiffness K (nB, nB) and force r
+        (nB,) added to the bodies' rows, the columns (nB, m) of the new unknowns and their rows (m, nB) with
+        right-hand side (m,). Unknowns: dN per active contact, then dτ per sticking one (a slipping one has
+        τ = μσN)."""
+        K, r = np.zeros((nB, nB)), np.zeros(nB)
+        cols, rows, rhs = [], [], []
+        for k, (h, dh, d2h, ds, dsg, d2s, _) in enumerate(geo):
+            if mode[k] == INACTIVE:
+                continue
+            N = z[k, 0]
+            tau = z[k, 1] if mode[k] == STICK else self.mu[k] * sign[k] * N
+            K += N * d2h + tau * d2s
+            r += N * dh + tau * dsg
+            cols.append(dh + (self.mu[k] * sign[k] * dsg if mode[k] == SLIP else 0.0))
+            rows.append(dh)
+            rhs.append(-h)
+        for k, (h, dh, d2h, ds, dsg, d2s, _) in enumerate(geo):
+            if mode[k] == STICK:
+                cols.append(dsg)
+                rows.append(dsg)
+                rhs.append(-ds)
+        m = len(rows)
+        return K, r, np.array(cols).T.reshape(nB, m), np.array(rows).reshape(m, nB), np.array(rhs)
+
+    def update(self, z, dz, mode, sign) -> np.ndarray:
+        """(N, τ) after the Newton correction dz (the unknowns in `blocks`' order)."""
+        z = z.copy()
+        act = np.nonzero(mode != INACTIVE)[0]
+        stick = np.nonzero(mode == STICK)[0]
+        z[mode == INACTIVE] = 0.0
+        z[act, 0] += dz[:len(act)]
+        z[stick, 1] += dz[len(act):]
+        slip = mode == SLIP
+        z[slip, 1] = self.mu[slip] * sign[slip] * z[slip, 0]
+        return z
+
+    def state(self, geo, z, mode) -> ContactState:
+        return ContactState(N=z[:, 0].copy(), tau=z[:, 1].copy(), gap=np.array([-x[0] for x in geo]),
+                            angle=np.array([x[6] for x in geo]), slip=np.array([x[3] for x in geo]),
+                            mode=mode.copy())
+
+
+# ------------------------------------------------------------------------------------------ from the drawn hinge
+
+def socket_arcs(h, tol: float, rounding_um: float = 0.0) -> tuple[tuple[float, float], ...]:
+    """Where the drawn concave profile faces the pin: (start, sweep) rad about J at the drawn configuration.
+
+    Read off the socket polygon memsyn_cli.hinges.geometry.build draws (the annular sector less the window
+    the pin arm turns in and whatever the beam's trenches cut off): the arcs where a circle just outside
+    r_s = r_p + g (by 2 tol: the profile is circumscribed, geometry.annular_sector) runs inside its silicon.
+    `rounding_um`: the link clean-up rounds the profile's two corners at each end of an arc with this radius
+    (memsyn_cli.layout.build.clean), so the circular face ends that much earlier."""
+    from shapely.geometry import LineString
+
+    from memsyn_cli.hinges import geometry
+
+    parts = geometry.build(h, math.radians(h.required_range_deg), tol)
+    J = np.asarray(h.joint_xy_um, float)
+    r = h.pin_radius_um + h.gap_um + min(2 * tol, h.socket_thickness_um / 2)
+    ring = LineString(geometry.arc_points(J, r, 0.0, TWO_PI, tol / 10))
+    cut = ring.intersection(parts.socket_side)
+    pieces = [g for g in getattr(cut, "geoms", [cut]) if isinstance(g, LineString) and not g.is_empty]
+    raw = []
+    for g in pieces:
+        xy = np.asarray(g.coords) - J
+        a = np.unwrap(np.arctan2(xy[:, 1], xy[:, 0]))
+        a0, sw = (a[0], a[-1] - a[0]) if a[-1] >= a[0] else (a[-1], a[0] - a[-1])
+        raw.append([a0 % TWO_PI, sw])
+    arcs = _merge(raw)
+    trim = rounding_um / r
+    return tuple((a0 + trim, sw - 2 * trim) for a0, sw in arcs if sw > 2 * trim)
+
+
+def _merge(arcs: list[list[float]]) -> list[list[float]]:
+    """Angular intervals joined where one ends where another starts (the circle's seam at 0 splits them)."""
+    arcs = sorted(arcs)
+    out: list[list[float]] = []
+    for a0, sw in arcs:
+        if out and abs((a0 - (out[-1][0] + out[-1][1]) + math.pi) % TWO_PI - math.pi) < 1e-9:
+            out[-1][1] += sw
+        else:
+            out.append([a0, sw])
+    if len(out) > 1 and abs((out[0][0] - (out[-1][0] + out[-1][1]) + math.pi) % TWO_PI - math.pi) < 1e-9:
+        out[0] = [out[-1][0], out[-1][1] + out[0][1]]
+        out.pop()
+    return out
+
+
+def contacts_of(index: dict[str, int], hinges, spec, process=None) -> list[PinSocket]:
+    """The bearing contacts of a device (none unless `hinges.contact: bearing`): one per hinge, its pin on
+    `pin_link`, its socket on `socket_link`, μ = `hinges.friction`, the socket's arcs as drawn (the clean-up's
+    convex rounding from the process's minimum line when `process` is given), c_n the hinge's stiffer
+    translational stiffness (the scale of its joint forces per µm)."""
+    if spec.hinges.contact != "bearing":
+        return []
+    tol = spec.layout.arc_tolerance_um
+    rounding = 0.0
+    if process is not None:
+        from memsyn_cli.layout.build import radii
+
+        rounding = radii(process.trench_um, process.min_line_um, tol)[1]
+    out = []
+    for h in hinges:
+        kt = h.translational_stiffness_uN_per_um
+        scale = float(kt[1]) if kt else h.rotational_stiffness_uNum_per_rad / h.beam.radius_um ** 2
+        out.append(PinSocket(h.joint, index.get(h.pin_link, fr.GROUND), index.get(h.socket_link, fr.GROUND),
+                             tuple(h.joint_xy_um), h.pin_radius_um, h.pin_radius_um + h.gap_um,
+                             socket_arcs(h, tol, rounding), spec.hinges.friction, scale))
+    return out
+
+
+# ------------------------------------------------------------------------------------------ what it reports
+
+@dataclass(frozen=True)
+class Bearing:
+    """One joint's contact over the march (per step, in the steps' order)."""
+
+    joint: str
+    normal_uN: list[float]
+    friction_uN: list[float]
+    angle_deg: list[float | None]  # contact direction in the socket link's frame where it bears
+    offset_um: list[float]  # |pin centre − socket centre|: within the clearance g while the socket holds
+    sliding_um: list[float]  # accumulated |Δs| from the drawn configuration outward
+    clearance_um: float
+
+    @property
+    def force_uN(self) -> np.ndarray:
+        return np.hypot(self.normal_uN, self.friction_uN)
+
+    def bears(self) -> np.ndarray:
+        return np.asarray(self.normal_uN) > 0
+
+
+def report(states: list, contacts: list[PinSocket], t: np.ndarray) -> list[Bearing]:
+    """Per contact, over the marched states (sorted by input t; each state's sliding is since its
+    neighbour toward the drawn configuration t = 0, as the march went)."""
+    out = []
+    i0 = int(np.argmin(np.abs(t)))
+    for k, ps in enumerate(contacts):
+        cs = [s.contact for s in states]
+        N = np.array([c.N[k] for c in cs])
+        slip = np.abs([c.slip[k] for c in cs])
+        slip[i0] = 0.0
+        acc = np.zeros(len(t))
+        acc[i0:] = np.cumsum(slip[i0:])
+        acc[:i0 + 1] = np.cumsum(slip[:i0 + 1][::-1])[::-1]
+        out.append(Bearing(ps.joint, N.tolist(), [float(c.tau[k]) for c in cs],
+                           [math.degrees(c.angle[k]) if n > 0 else None for c, n in zip(cs, N)],
+                           [ps.gap_um - float(c.gap[k]) for c in cs], acc.tolist(), ps.gap_um))
+    return out
+
+
+def bearing_check(bearings: list[Bearing], inside: np.ndarray, rtol: float = 1e-6):
+    """validation-contact with bearing pins: every joint's centre stays within its clearance (its pin does
+    not leave through the socket's window) and every contact force is finite, over the motion."""
+    from memsyn_cli.checks import check
+
+    bad, worst = [], None
+    for b in bearings:
+        off = np.asarray(b.offset_um)[inside]
+        f = b.force_uN[inside]
+        if not (np.all(np.isfinite(f)) and np.all(off <= b.clearance_um * (1 + rtol))):
+            bad.append(b.joint)
+        if worst is None or np.max(f, initial=0) > np.max(worst.force_uN[inside], initial=0):
+            worst = b
+    fmax = float(np.max(worst.force_uN[inside], initial=0.0)) if worst else 0.0
+    detail = (f"bearing pins: largest contact force {fmax:.3g} µN (joint {worst.joint if worst else '-'}), "
+              f"every joint's centre within its clearance over the motion" if not bad else
+              f"bearing pins: the centre of joint {', '.join(bad)} leaves its clearance inside the motion (the "
+              f"pin passes through the socket's window, where no concave profile is drawn, or the contact "
+              f"cannot hold it)")
+    return check("validation-contact", not bad, detail, bad[0] if bad else None)
