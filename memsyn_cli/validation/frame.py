@@ -407,7 +407,7 @@ class Device:
             return self._solve_contact(u, q, lam, tol, max_iter, prev, load, wscale)
         for it in range(1, max_iter + 1):
             try:
-                dq, dlam, dlam_du = self._newton_step(q, lam, u, load)[:3]
+                dq, dlam, dlam_du = self._newton_step(q, lam, u, load)
             except np.linalg.LinAlgError:
                 return None
             if not (np.all(np.isfinite(dq)) and np.all(np.isfinite(dlam))):
@@ -448,8 +448,8 @@ class Device:
         return None
 
     def _newton_step(self, q, lam, u, load=None, contact=None):
-        """(dq, dλ, dλ/du, dz) of one Newton step, by static condensation of the beams' inner nodes;
-        `contact`: the contacts' blocks (K, r, columns, rows, rhs: contact.Pairs.blocks), dz their unknowns."""
+        """(dq, dλ, dλ/du) of one Newton step, by static condensation of the beams' inner nodes; with
+        `contact`, the contacts' blocks (K, r, columns, rows, rhs: contact.Pairs.blocks), also dz, their unknowns."""
         U, a, Rr = self.nodes(q)
         st = self.el.evaluate_pairs(self.X[self.ea] + U[self.ea, :2], self.X[self.eb] + U[self.eb, :2],
                                     U[self.ea, 2], U[self.eb, 2])
@@ -513,7 +513,8 @@ class Device:
             xe = T @ xB  # (B, 6)
             xI = -(W[:, :, 6] + (W[:, :, :6] @ xe[:, :, None])[:, :, 0])
             dq[gr["qI"].ravel()] = xI.ravel()
-        return dq, x[nB:nB + nc, 0], x[nB:nB + nc, 1:], x[nB + nc:, 0]
+        out = dq, x[nB:nB + nc, 0], x[nB:nB + nc, 1:]
+        return out if contact is None else (*out, x[nB + nc:, 0])
 
     def energy(self, st: State) -> float:
         """Strain energy of every beam at a state."""
