@@ -289,7 +289,7 @@ def report(states: list, contacts: list[PinSocket], t: np.ndarray) -> list[Beari
     for k, ps in enumerate(contacts):
         cs = [s.contact for s in states]
         N = np.array([c.N[k] for c in cs])
-        slip = np.abs([c.slip[k] for c in cs])
+        slip = np.where([c.mode[k] != INACTIVE for c in cs], np.abs([c.slip[k] for c in cs]), 0.0)
         slip[i0] = 0.0
         acc = np.zeros(len(t))
         acc[i0:] = np.cumsum(slip[i0:])
@@ -302,21 +302,26 @@ def report(states: list, contacts: list[PinSocket], t: np.ndarray) -> list[Beari
 
 def bearing_check(bearings: list[Bearing], inside: np.ndarray, rtol: float = 1e-6):
     """validation-contact with bearing pins: every joint's centre stays within its clearance (its pin does
-    not leave through the socket's window) and every contact force is finite, over the motion."""
+    not leave through the socket's window) and every contact force is finite, over the motion; what happens
+    in the margin beyond it is said in the detail."""
     from memsyn_cli.checks import check
 
-    bad, worst = [], None
-    for b in bearings:
-        off = np.asarray(b.offset_um)[inside]
-        f = b.force_uN[inside]
-        if not (np.all(np.isfinite(f)) and np.all(off <= b.clearance_um * (1 + rtol))):
-            bad.append(b.joint)
-        if worst is None or np.max(f, initial=0) > np.max(worst.force_uN[inside], initial=0):
-            worst = b
-    fmax = float(np.max(worst.force_uN[inside], initial=0.0)) if worst else 0.0
-    detail = (f"bearing pins: largest contact force {fmax:.3g} µN (joint {worst.joint if worst else '-'}), "
-              f"every joint's centre within its clearance over the motion" if not bad else
-              f"bearing pins: the centre of joint {', '.join(bad)} leaves its clearance inside the motion (the "
-              f"pin passes through the socket's window, where no concave profile is drawn, or the contact "
-              f"cannot hold it)")
+    def out_of(b, sel):  # the centre outside its clearance, or a force that is not finite
+        return not (np.all(np.isfinite(b.force_uN[sel])) and np.all(np.asarray(b.offset_um)[sel] <= b.clearance_um * (1 + rtol)))
+
+    everywhere = np.ones(len(inside), bool)
+    bad = [b.joint for b in bearings if out_of(b, inside)]
+    beyond = [b.joint for b in bearings if b.joint not in bad and out_of(b, everywhere)]
+    fmax = lambda b, sel: float(np.max(b.force_uN[sel], initial=0.0))  # noqa: E731
+    worst = max(bearings, key=lambda b: fmax(b, inside))
+    worst_all = max(bearings, key=lambda b: fmax(b, everywhere))
+    bears = [b.joint for b in bearings if np.any(b.bears()[inside])]
+    detail = (f"bearing pins: {', '.join(bears) or 'none'} bear inside the motion, largest contact force "
+              f"{fmax(worst, inside):.3g} µN (joint {worst.joint}); {fmax(worst_all, everywhere):.3g} µN (joint "
+              f"{worst_all.joint}) over the motion × margin; ")
+    detail += (f"the centre of joint {', '.join(bad)} leaves its clearance inside the motion (the pin passes "
+               f"through the socket's window, where no concave profile is drawn)" if bad else
+               "every joint's centre stays within its clearance over the motion")
+    if beyond:
+        detail += f" (joint {', '.join(beyond)} leaves it in the margin beyond the motion)"
     return check("validation-contact", not bad, detail, bad[0] if bad else None)
