@@ -40,7 +40,7 @@ def validate(prb, hinges, material, process, kinematics: dict, spec, scale: floa
     r = an.roles(drawn, spec.synthesis.method)
     vs = spec.validation
     margin = vs.range_margin or spec.hinges.range_margin
-    model = an.build(drawn, hinges, material, process.depth_um, vs, r)
+    model = an.build(drawn, hinges, material, process.depth_um, vs, r, spec=spec, process=process)
     grid, lo, hi = an._grid(drawn, r, margin, vs.steps)
     from memsyn_cli.mechanics.corotational import single_thread
 

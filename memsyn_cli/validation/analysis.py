@@ -15,6 +15,7 @@ from memsyn_cli.mechanics import beam as beammod
 from memsyn_cli.mechanics import corotational as cr
 from memsyn_cli.mechanics.poles import finite_poles
 from memsyn_cli.prb import PrbLinkage
+from memsyn_cli.validation import contact as ct
 from memsyn_cli.validation import frame as fr
 from memsyn_cli.validation.model import Contact, HingeValidation, Validation
 
@@ -71,9 +72,10 @@ def _node_xy(prb: PrbLinkage, name: str):
 
 
 def build(prb: PrbLinkage, hinges: list[Hinge], material, depth_um: float, vspec, r: Roles,
-          meshes: dict[str, cr.Mesh] | None = None) -> Model:
+          meshes: dict[str, cr.Mesh] | None = None, spec=None, process=None) -> Model:
     """Bodies at each link's first joint, PRB pins at every joint, one beam chain per hinge
-    (`meshes` may replace a hinge's arc, e.g. for the closed-form checks in the tests)."""
+    (`meshes` may replace a hinge's arc, e.g. for the closed-form checks in the tests); with `spec`'s
+    `hinges.contact: bearing`, every pin bears on its socket (memsyn_cli.validation.contact)."""
     names = [n for n, l in prb.links.items() if not l.ground and not l.virtual]
     index = {n: i for i, n in enumerate(names)}
     idx = lambda link: index.get(link, fr.GROUND)  # noqa: E731  the ground and only the ground is -1
@@ -118,7 +120,8 @@ def build(prb: PrbLinkage, hinges: list[Hinge], material, depth_um: float, vspec
             xy = _node_xy(prb, d[2])
             path += [fr.point_along(f"{d[2]}.x", index[d[1]], xy, 0.0),
                      fr.point_along(f"{d[2]}.y", index[d[1]], xy, math.pi / 2)]
-    device = fr.Device(bodies, beams, drivers)
+    contacts = ct.contacts_of(index, hinges, spec, process) if spec is not None else []
+    device = fr.Device(bodies, beams, drivers, contacts)
     return Model(prb, hinges, names, index, bodies, kin, device, drivers, torque, path)
 
 
@@ -199,7 +202,7 @@ def _advance(m: Model, hist: list[Sample], t: float, cuts: int = 0) -> Sample | 
     if len(hist) > 1 and len({h.t for h in hist}) == len(hist):
         guesses.insert(0, _extrapolate(hist, t))
     for q0, l0 in guesses:
-        st = m.device.solve(u, q0, l0)
+        st = m.device.solve(u, q0, l0, prev=last.state)  # friction slides from the last state of the march
         if st is not None and _continuous(m, last, q_prb, st):
             return Sample(t, q_prb, u, st)
     if cuts >= MAX_CUTS:
@@ -416,6 +419,20 @@ def measure(m: Model, samples: list[Sample], ok: bool, spec, kinematics: dict, r
             peak_strain=float(es.max()), center_drift_um_max=float(drift.max()) if len(drift) else None,
             min_gap_um=float(gap.min()), joint_separation_um_max=float(sep.max()), peak_step=i_pk,
             strain_along_beam=es[i_pk].tolist(), beam_s_um=s_mid.tolist()))
+    bearing = None
+    if m.device.contacts:
+        bearings = ct.report([s.state for s in samples], m.device.contacts, t)
+        bearing = ct.bearing_check(bearings, inside)
+        by = {b.joint: b for b in bearings}
+        for i, h in enumerate(hv):
+            b = by[h.joint]
+            f = b.force_uN
+            k = int(np.argmax(f))
+            hv[i] = h.model_copy(update={"contact_force_uN_max": float(f[k]), "sliding_um": float(max(b.sliding_um)),
+                                         "bearing_angle_deg": b.angle_deg[k]})
+        curves["bearing"] = {b.joint: {"normal_uN": b.normal_uN, "friction_uN": b.friction_uN,
+                                       "angle_deg": b.angle_deg, "offset_um": b.offset_um,
+                                       "sliding_um": b.sliding_um} for b in bearings}
     curves["gap_um"] = {j: g.tolist() for j, g in gaps_all.items()}
     curves["peak_strain"] = strains.max(1).tolist()
     v["hinges"] = hv
@@ -436,7 +453,7 @@ def measure(m: Model, samples: list[Sample], ok: bool, spec, kinematics: dict, r
     v["curves"] = curves
     v["budget"] = budget
     val = Validation(**v)
-    return val.model_copy(update={"checks": _checks(val, contact_inside, budget, material)})
+    return val.model_copy(update={"checks": _checks(val, contact_inside, budget, material, bearing)})
 
 
 def _shapes(m: Model, samples: list[Sample], idx: list[int]) -> dict:
@@ -455,7 +472,8 @@ def _shapes(m: Model, samples: list[Sample], idx: list[int]) -> dict:
     return out
 
 
-def _checks(v: Validation, contact_inside: bool, budget: dict, material) -> list:
+def _checks(v: Validation, contact_inside: bool, budget: dict, material, bearing=None) -> list:
+    """`bearing`: with bearing pins, their validation-contact (memsyn_cli.validation.contact.bearing_check)."""
     out = [check("validation-converged", v.converged,
                  f"the device reached equilibrium at all {v.steps} steps over input "
                  f"[{v.input_range_deg[0]:.2f}, {v.input_range_deg[1]:.2f}]°" if v.converged else
@@ -471,6 +489,8 @@ def _checks(v: Validation, contact_inside: bool, budget: dict, material) -> list
     out.append(check("validation-strain", v.peak_strain_max <= material.strain_limit,
                      f"peak strain {v.peak_strain_max:.3%} (joint {worst.joint}, axial and bending under the "
                      f"joint forces) over the motion × margin; limit {material.strain_limit:.2%}", worst.joint))
+    if bearing is not None:
+        return out + [bearing]
     c = v.contact
     out.append(check("validation-contact", not contact_inside,
                      f"smallest pin-socket gap {v.min_gap_um:.2f} µm over the range"
