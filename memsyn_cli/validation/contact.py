@@ -79,96 +79,108 @@ class Pairs:
 
     def __init__(self, bodies: fr.Bodies, contacts: list[PinSocket]):
         self.contacts = list(contacts)
-        cs = [fr.pin(k.joint, k.socket, k.pin, k.centre_um, ax) for k in self.contacts for ax in (0, 1)]
-        self.compiled = fr.Compiled(bodies, cs)  # c = x_pin(J) − x_socket(J), both components
         self.g = np.array([k.gap_um for k in self.contacts])
         self.rp = np.array([k.r_pin_um for k in self.contacts])
         self.rs = np.array([k.r_socket_um for k in self.contacts])
         self.mu = np.array([k.friction for k in self.contacts])
         self.cn = np.array([k.scale for k in self.contacts])
         self.n = len(self.contacts)
+        nB = 3 * bodies.n  # θ dof of each contact's bodies; the ground's points at the 0 appended to q[:nB]
+        self._tp = np.array([nB if k.pin == fr.GROUND else 3 * k.pin + 2 for k in self.contacts], int)
+        self._ts = np.array([nB if k.socket == fr.GROUND else 3 * k.socket + 2 for k in self.contacts], int)
+        self._sides = []  # (sign, θ dof, u_x dof, r₀x, r₀y) of the pin's side (+) and the socket's (−)
+        for sign, bodies_of, th in ((1.0, [k.pin for k in self.contacts], self._tp),
+                                    (-1.0, [k.socket for k in self.contacts], self._ts)):
+            r0 = np.array([np.subtract(k.centre_um, bodies.refs[b]) if b != fr.GROUND else (0.0, 0.0)
+                           for k, b in zip(self.contacts, bodies_of)], float).reshape(-1, 2)
+            ux = np.where(th == nB, nB + 1, th - 2)  # the ground's u_x, u_y: the dump columns nB + 1, nB + 2
+            self._sides.append((sign, th, ux, r0[:, 0], r0[:, 1]))
 
     def geometry(self, q: np.ndarray, nB: int):
-        """c (k, 2), ∇c (k, 2, nB), θ-Hessians of c (k, 2, nB), and each contact's socket angle θ_socket."""
-        g, G, H = self.compiled.evaluate(q, nB)
-        th_s = np.array([0.0 if k.socket == fr.GROUND else q[3 * k.socket + 2] for k in self.contacts])
-        th_p = np.array([0.0 if k.pin == fr.GROUND else q[3 * k.pin + 2] for k in self.contacts])
-        return g.reshape(-1, 2), G.reshape(-1, 2, nB), H.reshape(-1, 2, nB), th_p, th_s
+        """c (k, 2), θ_pin and θ_socket of each contact: the rigid map of J on each body,
+        x = X + u + R(θ)(J − X) (a ground side has r₀ = 0 and its dofs in the dump columns nB .. nB + 2,
+        which read 0)."""
+        qq = np.zeros(nB + 3)
+        qq[:nB] = q[:nB]
+        c = np.zeros((self.n, 2))
+        for sign, th_i, ux_i, r0x, r0y in self._sides:
+            th = qq[th_i]
+            cs, sn = np.cos(th), np.sin(th)
+            c[:, 0] += sign * (qq[ux_i] + cs * r0x - sn * r0y - r0x)
+            c[:, 1] += sign * (qq[ux_i + 1] + sn * r0x + cs * r0y - r0y)
+        return c, qq[self._tp], qq[self._ts]
+
+    def jacobian(self, q: np.ndarray, nB: int, k: int) -> tuple[np.ndarray, np.ndarray]:
+        """∇c (2, nB) and the θ-Hessians of c (2, nB) of contact k: R′(θ) r₀ and R″(θ) r₀ = −R(θ) r₀ on
+        each side's θ, ±I on its u."""
+        G = np.zeros((2, nB + 3))
+        H = np.zeros((2, nB + 3))
+        for sign, th_i, ux_i, r0x, r0y in self._sides:
+            j, u = th_i[k], ux_i[k]
+            th = q[j] if j < nB else 0.0
+            cs, sn = math.cos(th), math.sin(th)
+            Rx, Ry = cs * r0x[k] - sn * r0y[k], sn * r0x[k] + cs * r0y[k]
+            G[0, u] += sign
+            G[1, u + 1] += sign
+            G[:, j] += sign * np.array([-Ry, Rx])
+            H[:, j] -= sign * np.array([Rx, Ry])
+        return G[:, :nB], H[:, :nB]
 
     def reference(self, prev_q: np.ndarray | None, nB: int) -> np.ndarray:
         """(φ, θ_pin, θ_socket, known-φ) of the previous state, the origin of this step's sliding. From the
         drawn configuration when there is none; a centred pin (c = 0) has no φ: its first touch is radial."""
         q = np.zeros(nB) if prev_q is None else prev_q
-        c, _, _, tp, ts = self.geometry(q, nB)
+        c, tp, ts = self.geometry(q, nB)
         rho = np.hypot(c[:, 0], c[:, 1])
         known = rho > 1e-9 * np.maximum(self.g, 1e-300)
         return np.c_[np.arctan2(c[:, 1], c[:, 0]), tp, ts, known]
 
-    def evaluate(self, q: np.ndarray, nB: int, ref: np.ndarray):
-        """Per contact: h, ∇h, ∇²h, Δs, ∇s, ∇²s, the socket angle (the Hessians dense, nB × nB)."""
-        c, Gc, Hc, tp, ts = self.geometry(q, nB)
-        out = []
-        for k, ps in enumerate(self.contacts):
-            rho = max(float(np.hypot(*c[k])), 1e-12 * ps.gap_um)  # a centred pin: no direction, no contact
-            n = c[k] / rho
-            t = np.array([-n[1], n[0]])
-            phi = math.atan2(c[k, 1], c[k, 0])
-            h = rho - ps.gap_um
-            dh = n @ Gc[k]
-            P = (np.eye(2) - np.outer(n, n)) / rho
-            d2h = Gc[k].T @ P @ Gc[k] + np.diag(n @ Hc[k])
-            x, y = c[k]
-            Hphi = np.array([[2 * x * y, y * y - x * x], [y * y - x * x, -2 * x * y]]) / rho ** 4
-            dphi = t @ Gc[k] / rho
-            d2phi = Gc[k].T @ Hphi @ Gc[k] + np.diag(t @ Hc[k] / rho)
-            e = np.zeros((2, nB))
-            for row, body in ((0, ps.pin), (1, ps.socket)):
-                if body != fr.GROUND:
-                    e[row, 3 * body + 2] = 1.0
-            dphi_step = (phi - ref[k, 0] + math.pi) % TWO_PI - math.pi if ref[k, 3] else 0.0
-            ds = -ps.gap_um * dphi_step - ps.r_pin_um * (tp[k] - ref[k, 1]) + ps.r_socket_um * (ts[k] - ref[k, 2])
-            grad_s = -ps.gap_um * dphi - ps.r_pin_um * e[0] + ps.r_socket_um * e[1]
-            out.append((h, dh, d2h, ds, grad_s, -ps.gap_um * d2phi, (phi - ts[k]) % TWO_PI))
-        return out
+    def evaluate(self, q: np.ndarray, nB: int, ref: np.ndarray) -> "Geo":
+        """Every contact's penetration h, sliding Δs since `ref` and socket angle at q (derivatives on demand)."""
+        c, tp, ts = self.geometry(q, nB)
+        rho = np.maximum(np.hypot(c[:, 0], c[:, 1]), 1e-12 * self.g)  # a centred pin: no direction, no contact
+        phi = np.arctan2(c[:, 1], c[:, 0])
+        dphi = np.where(ref[:, 3] > 0, (phi - ref[:, 0] + math.pi) % TWO_PI - math.pi, 0.0)
+        ds = -self.g * dphi - self.rp * (tp - ref[:, 1]) + self.rs * (ts - ref[:, 2])
+        return Geo(self, q[:nB].copy(), nB, c, rho, rho - self.g, ds, (phi - ts) % TWO_PI)
 
-    def modes(self, geo, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def modes(self, geo: "Geo", z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The active set at an iterate (q, z = [(N, τ)]): INACTIVE / STICK / SLIP and the slip's sign."""
         mode = np.zeros(self.n, int)
         sign = np.zeros(self.n)
-        for k, (h, _, _, ds, _, _, ang) in enumerate(geo):
-            N, tau = z[k]
-            Nhat = N + self.cn[k] * h
-            if Nhat <= 0 or not self.contacts[k].on_socket(ang):
+        Nhat = z[:, 0] + self.cn * geo.h
+        trial = z[:, 1] + self.cn * geo.ds
+        for k in np.nonzero(Nhat > 0)[0]:
+            if not self.contacts[k].on_socket(geo.angle[k]):
                 continue
-            trial = tau + self.cn[k] * ds
-            if self.mu[k] > 0 and abs(trial) <= self.mu[k] * Nhat:
+            if self.mu[k] > 0 and abs(trial[k]) <= self.mu[k] * Nhat[k]:
                 mode[k] = STICK
             else:
-                mode[k], sign[k] = SLIP, math.copysign(1.0, trial)
+                mode[k], sign[k] = SLIP, math.copysign(1.0, trial[k])
         return mode, sign
 
-    def blocks(self, geo, z, mode, sign, nB: int):
+    def blocks(self, geo: "Geo", z, mode, sign, nB: int):
         """The contact terms of one Newton system on (dq_B, dλ, dz_active): stiffness K (nB, nB) and force r
         (nB,) added to the bodies' rows, the columns (nB, m) of the new unknowns and their rows (m, nB) with
         right-hand side (m,). Unknowns: dN per active contact, then dτ per sticking one (a slipping one has
         τ = μσN)."""
         K, r = np.zeros((nB, nB)), np.zeros(nB)
-        cols, rows, rhs = [], [], []
-        for k, (h, dh, d2h, ds, dsg, d2s, _) in enumerate(geo):
-            if mode[k] == INACTIVE:
-                continue
+        cols, rows, rhs, stick = [], [], [], []
+        for k in np.nonzero(mode != INACTIVE)[0]:
+            dh, d2h, dsg, d2s = geo.derivatives(k)
             N = z[k, 0]
             tau = z[k, 1] if mode[k] == STICK else self.mu[k] * sign[k] * N
             K += N * d2h + tau * d2s
             r += N * dh + tau * dsg
             cols.append(dh + (self.mu[k] * sign[k] * dsg if mode[k] == SLIP else 0.0))
             rows.append(dh)
-            rhs.append(-h)
-        for k, (h, dh, d2h, ds, dsg, d2s, _) in enumerate(geo):
+            rhs.append(-geo.h[k])
             if mode[k] == STICK:
-                cols.append(dsg)
-                rows.append(dsg)
-                rhs.append(-ds)
+                stick.append((dsg, -geo.ds[k]))
+        for dsg, rh in stick:
+            cols.append(dsg)
+            rows.append(dsg)
+            rhs.append(rh)
         m = len(rows)
         return K, r, np.array(cols).T.reshape(nB, m), np.array(rows).reshape(m, nB), np.array(rhs)
 
@@ -184,10 +196,41 @@ class Pairs:
         z[slip, 1] = self.mu[slip] * sign[slip] * z[slip, 0]
         return z
 
-    def state(self, geo, z, mode) -> ContactState:
-        return ContactState(N=z[:, 0].copy(), tau=z[:, 1].copy(), gap=np.array([-x[0] for x in geo]),
-                            angle=np.array([x[6] for x in geo]), slip=np.array([x[3] for x in geo]),
-                            mode=mode.copy())
+    def state(self, geo: "Geo", z, mode) -> ContactState:
+        return ContactState(N=z[:, 0].copy(), tau=z[:, 1].copy(), gap=-geo.h, angle=geo.angle.copy(),
+                            slip=geo.ds.copy(), mode=mode.copy())
+
+
+@dataclass(frozen=True)
+class Geo:
+    """The contacts at one state: h = |c| − g, Δs, the socket angle, and the derivatives on demand."""
+
+    pairs: Pairs
+    q: np.ndarray
+    nB: int
+    c: np.ndarray
+    rho: np.ndarray
+    h: np.ndarray
+    ds: np.ndarray
+    angle: np.ndarray
+
+    def derivatives(self, k: int):
+        """∇h, ∇²h, ∇s, ∇²s of contact k (dense in the bodies' dofs): h = ρ − g, s = −g φ − r_p θ_pin +
+        r_s θ_socket, from ∇c and the θ-Hessians of c (`Pairs.jacobian`)."""
+        pr, rho = self.pairs, self.rho[k]
+        G, Hd = pr.jacobian(self.q, self.nB, k)
+        n = self.c[k] / rho
+        t = np.array([-n[1], n[0]])
+        dh = n @ G
+        d2h = G.T @ ((np.eye(2) - np.outer(n, n)) / rho) @ G + np.diag(n @ Hd)
+        x, y = self.c[k]
+        Hphi = np.array([[2 * x * y, y * y - x * x], [y * y - x * x, -2 * x * y]]) / rho ** 4
+        dphi = t @ G / rho
+        d2phi = G.T @ Hphi @ G + np.diag(t @ Hd / rho)
+        dsg = -pr.g[k] * dphi
+        e = np.zeros(self.nB + 1)  # the θ dofs (the ground's at the dump nB)
+        np.add.at(e, [pr._tp[k], pr._ts[k]], [-pr.rp[k], pr.rs[k]])
+        return dh, d2h, dsg + e[:-1], -pr.g[k] * d2phi
 
 
 # ------------------------------------------------------------------------------------------ from the drawn hinge
@@ -207,7 +250,7 @@ def socket_arcs(h, tol: float, rounding_um: float = 0.0) -> tuple[tuple[float, f
     parts = geometry.build(h, math.radians(h.required_range_deg), tol)
     J = np.asarray(h.joint_xy_um, float)
     r = h.pin_radius_um + h.gap_um + min(2 * tol, h.socket_thickness_um / 2)
-    ring = LineString(geometry.arc_points(J, r, 0.0, TWO_PI, tol / 10))
+    ring = LineString(geometry.arc_points(J, r, 0.0, TWO_PI, tol))
     cut = ring.intersection(parts.socket_side)
     pieces = [g for g in getattr(cut, "geoms", [cut]) if isinstance(g, LineString) and not g.is_empty]
     raw = []
