@@ -165,21 +165,40 @@ def test_work_of_the_drivers_is_strain_energy_plus_friction_dissipation(turning)
     assert abs(4 * errs[1] - errs[0]) / 3 <= 1e-4
 
 
-def test_no_socket_in_the_window():
+def test_a_pin_passes_through_a_window_wider_than_itself():
     """Where the socket is not drawn (the window the pin arm turns in) the pin passes: no force, its centre
-    goes past the clearance as the hinge alone lets it (F/k_xx), and the bearing check fails there."""
-    dev, J, K = device(0.3, arcs=((math.radians(30.0), math.radians(300.0)),))
+    goes past the clearance as far as the hinge alone lets it (F/k_xx), and the bearing check fails there;
+    the same pin in a whole socket passes it."""
+    dev, J, K = device(0.3, arcs=((math.radians(90.0), math.radians(180.0)),))
     F = np.array([3.0 * K[0, 0] * GAP, 0.0])
     states = march(dev, F, [])
     c = states[-1][0].contact
-    assert c.N[0] == 0.0 and c.mode[0] == ct.INACTIVE
-    assert GAP - c.gap[0] == pytest.approx(F[0] / K[0, 0], rel=3e-3)
-    b = ct.report([s for s, _, _ in states], dev.contacts, np.arange(len(states), dtype=float))
-    chk = ct.bearing_check(b, np.ones(len(states), bool))
+    assert len(c.N) == 3 and np.all(c.N == 0.0) and np.all(c.mode == ct.INACTIVE)  # the arc and its two ends
+    assert c.offset[0] == pytest.approx(F[0] / K[0, 0], rel=3e-3)
+    t = np.arange(len(states), dtype=float)
+    chk = ct.bearing_check(ct.report([s for s, _, _ in states], dev.contacts, t), np.ones(len(states), bool))
     assert not chk.passed and chk.location == "J"
     seated = device(0.3)[0]
-    b = ct.report([s for s, _, _ in march(seated, F, [])], seated.contacts, np.arange(len(states), dtype=float))
+    b = ct.report([s for s, _, _ in march(seated, F, [])], seated.contacts, t)
     assert ct.bearing_check(b, np.ones(len(states), bool)).passed
+
+
+def test_a_pin_wedged_in_a_narrow_window_bears_on_both_ends():
+    """A window narrower than the pin: the pin passes the clearance until it meets the two ends of the arc
+    (sharp corners E at ±a on r_s): its centre at x = r_s cos a − sqrt(r_p² − r_s² sin² a), each end
+    pushing along E→centre with N = (F − k_xx x) r_p / (2 (r_s cos a − x)) (μ = 0)."""
+    a = math.radians(10.0)
+    dev, J, K = device(0.0, arcs=((a, 2 * math.pi - 2 * a),))
+    F = np.array([3.0 * K[0, 0] * GAP, 0.0])
+    x = (RP + GAP) * math.cos(a) - math.sqrt(RP ** 2 - ((RP + GAP) * math.sin(a)) ** 2)
+    assert GAP < x < F[0] / K[0, 0]
+    c = march(dev, F, [])[-1][0].contact
+    assert c.N[0] == 0.0 and c.N[1] > 0 and c.N[2] > 0
+    assert c.offset[0] == pytest.approx(x, rel=1e-3)
+    N = (F[0] - K[0, 0] * x) * RP / (2 * ((RP + GAP) * math.cos(a) - x))
+    assert c.N[1] + c.N[2] == pytest.approx(2 * N, rel=3e-3)
+    assert c.N[1:] == pytest.approx([N, N], rel=3e-2)  # the split: a narrow wedge amplifies the beams' slight asymmetry
+    assert np.abs(c.force.sum(0) - [-(F[0] - K[0, 0] * x), 0.0]).max() <= 5e-3 * F[0]
 
 
 def test_an_open_contact_changes_nothing():
@@ -189,7 +208,7 @@ def test_an_open_contact_changes_nothing():
     load = np.r_[0.5 * K[0, 0] * GAP, 0.0, 0.0]
     a = dev.solve([0.01], np.zeros(dev.nq), np.zeros(1), load=load)
     b = free.solve([0.01], np.zeros(dev.nq), np.zeros(1), load=load)
-    assert a.contact.N[0] == 0.0 and a.contact.gap[0] > 0.4 * GAP
+    assert a.contact.N[0] == 0.0 and a.contact.offset[0] < 0.6 * GAP
     assert np.allclose(a.q, b.q, rtol=0, atol=1e-12 * R) and a.lam[0] == pytest.approx(b.lam[0], rel=1e-12)
 
 
@@ -258,8 +277,8 @@ def test_the_drawn_device_bears_instead_of_failing_at_first_touch(log10):
     g = next(h for h in design.hinges if h.joint == "L").gap_um
     assert max(np.array(curve["offset_um"])[bears]) <= g * (1 + 1e-9)
     assert max(next(h for h in forbidden.hinges if h.joint == "L").joint_separation_um_max, 0) > g
-    bearings = [ct.Bearing(j, c["normal_uN"], c["friction_uN"], c["angle_deg"], c["offset_um"], c["sliding_um"],
-                           next(h for h in design.hinges if h.joint == j).gap_um)
+    bearings = [ct.Bearing(j, c["force_uN"], c["normal_uN"], c["friction_uN"], c["angle_deg"], c["on_end"],
+                           c["offset_um"], c["sliding_um"], next(h for h in design.hinges if h.joint == j).gap_um)
                 for j, c in bearing.curves["bearing"].items()]
     whole = ct.bearing_check(bearings, np.ones(len(inside), bool))
     assert not whole.passed and whole.location in ("E", "M")

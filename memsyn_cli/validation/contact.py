@@ -41,7 +41,8 @@ TWO_PI = 2 * math.pi
 @dataclass(frozen=True)
 class PinSocket:
     """One joint's pin and socket: the bodies (index or fr.GROUND), J in the drawn frame, both radii, the
-    socket's arcs as (start, sweep) in rad in the socket link's drawn frame, μ, and c_n in µN/µm."""
+    socket's arcs as (start, sweep) in rad in the socket link's drawn frame, μ, c_n in µN/µm, and the radius
+    of the convex rounding at each end of an arc (0: a sharp corner)."""
 
     joint: str
     pin: int
@@ -52,6 +53,7 @@ class PinSocket:
     arcs: tuple[tuple[float, float], ...]
     friction: float
     scale: float
+    rounding_um: float = 0.0
 
     @property
     def gap_um(self) -> float:
@@ -61,88 +63,123 @@ class PinSocket:
         """Whether a contact direction (socket frame, rad) meets the drawn concave arc."""
         return any((angle - a0) % TWO_PI <= sw for a0, sw in self.arcs)
 
+    def ends(self) -> np.ndarray:
+        """(angle, x, y) of the centre of every arc end's rounding (socket frame, drawn configuration): the
+        circle of radius `rounding_um` tangent to the concave arc at its end, in the silicon beyond it."""
+        a = np.array([e for a0, sw in self.arcs if sw < TWO_PI - 1e-12 for e in (a0, a0 + sw)], float)
+        r = self.r_socket_um + self.rounding_um
+        return np.c_[a, self.centre_um[0] + r * np.cos(a), self.centre_um[1] + r * np.sin(a)].reshape(-1, 3)
+
 
 @dataclass(frozen=True)
 class ContactState:
-    """Per contact at a converged state (arrays over the device's contacts)."""
+    """At a converged state, per contact point (a joint's concave arc and the rounding at each of its arc
+    ends are separate unilateral contacts: a pin may bear on the arc and a corner, or on two corners)."""
 
+    owner: np.ndarray  # the PinSocket (index into the device's contacts) each point belongs to
     N: np.ndarray  # normal force on the pin, µN (≥ 0)
-    tau: np.ndarray  # friction force on the pin along t = ẑ × n, µN (|τ| ≤ μN)
-    gap: np.ndarray  # g − |c|, µm: the clearance left (< 0 only where no socket is drawn: the window)
-    angle: np.ndarray  # contact direction n in the socket link's frame, rad
+    tau: np.ndarray  # friction force on the pin, tangential, µN (|τ| ≤ μN)
+    force: np.ndarray  # (points, 2) the point's force on the pin, world frame, µN
+    gap: np.ndarray  # clearance to that circle, µm (an arc's < 0 only beyond its drawn extent: not bearing)
+    angle: np.ndarray  # where it bears on the socket, socket frame, rad: the contact direction, or the arc end
     slip: np.ndarray  # Δs since the previous state, µm (sliding of the pin's surface on the socket's)
     mode: np.ndarray  # INACTIVE | STICK | SLIP
+    offset: np.ndarray  # per PinSocket: |pin centre − socket centre|, µm
 
 
 class Pairs:
-    """A device's contacts compiled: their geometry at a state, the active set, and the Newton blocks."""
+    """A device's contacts compiled: their geometry at a state, the active set, and the Newton blocks.
+
+    Every PinSocket gives contact points between its pin (circle r_p about J on the pin link) and one circle
+    of the socket's profile: the concave arc (radius r_s about J; bearing only where the pin's direction
+    from the socket's centre lies on a drawn arc) and the rounding at each arc end (a convex circle of
+    radius ρ beyond it). With d = pin centre − that circle's centre and ψ = atan2(d): concave
+    h = |d| − g, convex h = r_p + ρ − |d| (the contact asks h ≤ 0; at an arc's end both are zero together);
+    the sliding s = A ψ − r_p θ_pin + B θ_socket with (A, B) = (−g, r_s) concave and (r_p + ρ, −ρ) convex:
+    the arc-length coordinates of the contact point on both circles."""
 
     def __init__(self, bodies: fr.Bodies, contacts: list[PinSocket]):
         self.contacts = list(contacts)
-        self.g = np.array([k.gap_um for k in self.contacts])
-        self.rp = np.array([k.r_pin_um for k in self.contacts])
-        self.rs = np.array([k.r_socket_um for k in self.contacts])
-        self.mu = np.array([k.friction for k in self.contacts])
-        self.cn = np.array([k.scale for k in self.contacts])
-        self.n = len(self.contacts)
-        nB = 3 * bodies.n  # θ dof of each contact's bodies; the ground's points at the 0 appended to q[:nB]
-        self._tp = np.array([nB if k.pin == fr.GROUND else 3 * k.pin + 2 for k in self.contacts], int)
-        self._ts = np.array([nB if k.socket == fr.GROUND else 3 * k.socket + 2 for k in self.contacts], int)
-        self._sides = []  # (sign, θ dof, u_x dof, r₀x, r₀y) of the pin's side (+) and the socket's (−)
-        for sign, bodies_of, th in ((1.0, [k.pin for k in self.contacts], self._tp),
-                                    (-1.0, [k.socket for k in self.contacts], self._ts)):
-            r0 = np.array([np.subtract(k.centre_um, bodies.refs[b]) if b != fr.GROUND else (0.0, 0.0)
-                           for k, b in zip(self.contacts, bodies_of)], float).reshape(-1, 2)
-            ux = np.where(th == nB, nB + 1, th - 2)  # the ground's u_x, u_y: the dump columns nB + 1, nB + 2
-            self._sides.append((sign, th, ux, r0[:, 0], r0[:, 1]))
+        owner, P, convex, rad = [], [], [], []
+        for k, ps in enumerate(self.contacts):
+            owner.append(k), P.append(ps.centre_um), convex.append(False), rad.append(ps.r_socket_um)
+            for e in ps.ends():
+                owner.append(k), P.append(e[1:]), convex.append(True), rad.append(ps.rounding_um)
+        self.owner = np.array(owner, int)
+        self.n = len(owner)
+        self.P = np.array(P, float).reshape(-1, 2)
+        self.convex = np.array(convex, bool)
+        self.end_angle = np.array([math.atan2(*(p - self.contacts[k].centre_um)[::-1]) % TWO_PI
+                                   for k, p in zip(owner, self.P)])
+        pick = lambda f: np.array([f(self.contacts[k]) for k in owner], float)  # noqa: E731
+        self.g, self.rp = pick(lambda c: c.gap_um), pick(lambda c: c.r_pin_um)
+        self.mu, self.cn = pick(lambda c: c.friction), pick(lambda c: c.scale)
+        rad = np.array(rad, float)
+        self.sh = np.where(self.convex, -1.0, 1.0)
+        self.L = np.where(self.convex, self.rp + rad, self.g)  # h = sh (|d| − L)
+        self.A = np.where(self.convex, self.rp + rad, -self.g)
+        self.B = np.where(self.convex, -rad, pick(lambda c: c.r_socket_um))
+        self.J = np.array([self.contacts[k].centre_um for k in owner], float).reshape(-1, 2)
+        nB = 3 * bodies.n  # θ dof of each point's bodies; the ground's at dump columns past q[:nB]
+        self._tp = np.array([nB if self.contacts[k].pin == fr.GROUND else 3 * self.contacts[k].pin + 2 for k in owner], int)
+        self._ts = np.array([nB if self.contacts[k].socket == fr.GROUND else 3 * self.contacts[k].socket + 2
+                             for k in owner], int)
+        self._sides = []  # (sign, θ dof, u_x dof, r₀) of the pin's side (J, +) and the socket's (P, −)
+        for sign, th, pts, body in ((1.0, self._tp, self.J, [self.contacts[k].pin for k in owner]),
+                                    (-1.0, self._ts, self.P, [self.contacts[k].socket for k in owner])):
+            r0 = np.array([p - bodies.refs[b] if b != fr.GROUND else (0.0, 0.0) for p, b in zip(pts, body)],
+                          float).reshape(-1, 2)
+            self._sides.append((sign, th, np.where(th == nB, nB + 1, th - 2), r0))
 
     def geometry(self, q: np.ndarray, nB: int):
-        """c (k, 2), θ_pin and θ_socket of each contact: the rigid map of J on each body,
-        x = X + u + R(θ)(J − X) (a ground side has r₀ = 0 and its dofs in the dump columns nB .. nB + 2,
-        which read 0)."""
+        """d = x_pin(J) − x_socket(P) (points, 2), θ_pin and θ_socket: the rigid map x = X + u + R(θ)(P − X)
+        on each side (a ground side has r₀ = 0 and its dofs in the dump columns nB .. nB + 2, which read 0)."""
         qq = np.zeros(nB + 3)
         qq[:nB] = q[:nB]
-        c = np.zeros((self.n, 2))
-        for sign, th_i, ux_i, r0x, r0y in self._sides:
+        d = self.J - self.P
+        for sign, th_i, ux_i, r0 in self._sides:
             th = qq[th_i]
             cs, sn = np.cos(th), np.sin(th)
-            c[:, 0] += sign * (qq[ux_i] + cs * r0x - sn * r0y - r0x)
-            c[:, 1] += sign * (qq[ux_i + 1] + sn * r0x + cs * r0y - r0y)
-        return c, qq[self._tp], qq[self._ts]
+            d[:, 0] += sign * (qq[ux_i] + cs * r0[:, 0] - sn * r0[:, 1] - r0[:, 0])
+            d[:, 1] += sign * (qq[ux_i + 1] + sn * r0[:, 0] + cs * r0[:, 1] - r0[:, 1])
+        return d, qq[self._tp], qq[self._ts]
 
     def jacobian(self, q: np.ndarray, nB: int, k: int) -> tuple[np.ndarray, np.ndarray]:
-        """∇c (2, nB) and the θ-Hessians of c (2, nB) of contact k: R′(θ) r₀ and R″(θ) r₀ = −R(θ) r₀ on
+        """∇d (2, nB) and the θ-Hessians of d (2, nB) of point k: R′(θ) r₀ and R″(θ) r₀ = −R(θ) r₀ on
         each side's θ, ±I on its u."""
         G = np.zeros((2, nB + 3))
         H = np.zeros((2, nB + 3))
-        for sign, th_i, ux_i, r0x, r0y in self._sides:
+        for sign, th_i, ux_i, r0 in self._sides:
             j, u = th_i[k], ux_i[k]
             th = q[j] if j < nB else 0.0
             cs, sn = math.cos(th), math.sin(th)
-            Rx, Ry = cs * r0x[k] - sn * r0y[k], sn * r0x[k] + cs * r0y[k]
+            Rx, Ry = cs * r0[k, 0] - sn * r0[k, 1], sn * r0[k, 0] + cs * r0[k, 1]
             G[0, u] += sign
             G[1, u + 1] += sign
             G[:, j] += sign * np.array([-Ry, Rx])
             H[:, j] -= sign * np.array([Rx, Ry])
         return G[:, :nB], H[:, :nB]
 
-    def reference(self, prev_q: np.ndarray | None, nB: int) -> np.ndarray:
-        """(φ, θ_pin, θ_socket, known-φ) of the previous state, the origin of this step's sliding. From the
-        drawn configuration when there is none; a centred pin (c = 0) has no φ: its first touch is radial."""
-        q = np.zeros(nB) if prev_q is None else prev_q
-        c, tp, ts = self.geometry(q, nB)
-        rho = np.hypot(c[:, 0], c[:, 1])
-        known = rho > 1e-9 * np.maximum(self.g, 1e-300)
-        return np.c_[np.arctan2(c[:, 1], c[:, 0]), tp, ts, known]
-
-    def evaluate(self, q: np.ndarray, nB: int, ref: np.ndarray) -> "Geo":
-        """Every contact's penetration h, sliding Δs since `ref` and socket angle at q (derivatives on demand)."""
-        c, tp, ts = self.geometry(q, nB)
-        rho = np.maximum(np.hypot(c[:, 0], c[:, 1]), 1e-12 * self.g)  # a centred pin: no direction, no contact
-        phi = np.arctan2(c[:, 1], c[:, 0])
-        dphi = np.where(ref[:, 3] > 0, (phi - ref[:, 0] + math.pi) % TWO_PI - math.pi, 0.0)
-        ds = -self.g * dphi - self.rp * (tp - ref[:, 1]) + self.rs * (ts - ref[:, 2])
-        return Geo(self, q[:nB].copy(), nB, c, rho, rho - self.g, ds, (phi - ts) % TWO_PI)
+    def evaluate(self, q: np.ndarray, nB: int, prev_q: np.ndarray | None) -> "Geo":
+        """Every point's penetration h, sliding Δs since prev_q (the drawn configuration if None) and where
+        it bears, at q (derivatives on demand). An arc whose direction is off its drawn extent does not
+        bear (h = −∞). A centred pin (d = 0: the drawn configuration) has no direction: its first touch is
+        radial."""
+        d, tp, ts = self.geometry(q, nB)
+        d0, tp0, ts0 = self.geometry(np.zeros(nB) if prev_q is None else prev_q, nB)
+        rho = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12 * self.g)
+        psi = np.arctan2(d[:, 1], d[:, 0])
+        where = np.where(self.convex, self.end_angle, (psi - ts) % TWO_PI)
+        h = self.sh * (rho - self.L)
+        arc = np.nonzero(~self.convex)[0]
+        offset = rho[arc]
+        for k in arc:
+            if not self.contacts[self.owner[k]].on_socket(where[k]):
+                h[k] = -np.inf
+        known = np.hypot(d0[:, 0], d0[:, 1]) > 1e-9 * self.g
+        dpsi = np.where(known, (psi - np.arctan2(d0[:, 1], d0[:, 0]) + math.pi) % TWO_PI - math.pi, 0.0)
+        ds = self.A * dpsi - self.rp * (tp - tp0) + self.B * (ts - ts0)
+        return Geo(self, q[:nB].copy(), nB, d, rho, h, ds, where, offset)
 
     def modes(self, geo: "Geo", z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The active set at an iterate (q, z = [(N, τ)]): INACTIVE / STICK / SLIP and the slip's sign."""
@@ -151,8 +188,6 @@ class Pairs:
         Nhat = z[:, 0] + self.cn * geo.h
         trial = z[:, 1] + self.cn * geo.ds
         for k in np.nonzero(Nhat > 0)[0]:
-            if not self.contacts[k].on_socket(geo.angle[k]):
-                continue
             if self.mu[k] > 0 and abs(trial[k]) <= self.mu[k] * Nhat[k]:
                 mode[k] = STICK
             else:
@@ -197,40 +232,43 @@ class Pairs:
         return z
 
     def state(self, geo: "Geo", z, mode) -> ContactState:
-        return ContactState(N=z[:, 0].copy(), tau=z[:, 1].copy(), gap=-geo.h, angle=geo.angle.copy(),
-                            slip=geo.ds.copy(), mode=mode.copy())
+        n = geo.d / geo.rho[:, None]
+        t = np.c_[-n[:, 1], n[:, 0]]
+        force = -(z[:, 0] * self.sh)[:, None] * n - (z[:, 1] * self.A / geo.rho)[:, None] * t
+        return ContactState(owner=self.owner, N=z[:, 0].copy(), tau=z[:, 1].copy(), force=force,
+                            gap=-geo.h, angle=geo.where.copy(), slip=geo.ds.copy(), mode=mode.copy(),
+                            offset=geo.offset.copy())
 
 
 @dataclass(frozen=True)
 class Geo:
-    """The contacts at one state: h = |c| − g, Δs, the socket angle, and the derivatives on demand."""
+    """The contact points at one state: d, |d|, h, Δs, where they bear, and each joint's centre offset."""
 
     pairs: Pairs
     q: np.ndarray
     nB: int
-    c: np.ndarray
+    d: np.ndarray
     rho: np.ndarray
     h: np.ndarray
     ds: np.ndarray
-    angle: np.ndarray
+    where: np.ndarray
+    offset: np.ndarray
 
     def derivatives(self, k: int):
-        """∇h, ∇²h, ∇s, ∇²s of contact k (dense in the bodies' dofs): h = ρ − g, s = −g φ − r_p θ_pin +
-        r_s θ_socket, from ∇c and the θ-Hessians of c (`Pairs.jacobian`)."""
+        """∇h, ∇²h, ∇s, ∇²s of point k (dense in the bodies' dofs), from ∇d and its θ-Hessians."""
         pr, rho = self.pairs, self.rho[k]
         G, Hd = pr.jacobian(self.q, self.nB, k)
-        n = self.c[k] / rho
+        n = self.d[k] / rho
         t = np.array([-n[1], n[0]])
-        dh = n @ G
-        d2h = G.T @ ((np.eye(2) - np.outer(n, n)) / rho) @ G + np.diag(n @ Hd)
-        x, y = self.c[k]
-        Hphi = np.array([[2 * x * y, y * y - x * x], [y * y - x * x, -2 * x * y]]) / rho ** 4
-        dphi = t @ G / rho
-        d2phi = G.T @ Hphi @ G + np.diag(t @ Hd / rho)
-        dsg = -pr.g[k] * dphi
+        dh = pr.sh[k] * (n @ G)
+        d2h = pr.sh[k] * (G.T @ ((np.eye(2) - np.outer(n, n)) / rho) @ G + np.diag(n @ Hd))
+        x, y = self.d[k]
+        Hpsi = np.array([[2 * x * y, y * y - x * x], [y * y - x * x, -2 * x * y]]) / rho ** 4
+        dpsi = t @ G / rho
+        d2psi = G.T @ Hpsi @ G + np.diag(t @ Hd / rho)
         e = np.zeros(self.nB + 1)  # the θ dofs (the ground's at the dump nB)
-        np.add.at(e, [pr._tp[k], pr._ts[k]], [-pr.rp[k], pr.rs[k]])
-        return dh, d2h, dsg + e[:-1], -pr.g[k] * d2phi
+        np.add.at(e, [pr._tp[k], pr._ts[k]], [-pr.rp[k], pr.B[k]])
+        return dh, d2h, pr.A[k] * dpsi + e[:-1], pr.A[k] * d2psi
 
 
 # ------------------------------------------------------------------------------------------ from the drawn hinge
@@ -241,8 +279,9 @@ def socket_arcs(h, tol: float, rounding_um: float = 0.0) -> tuple[tuple[float, f
     Read off the socket polygon memsyn_cli.hinges.geometry.build draws (the annular sector less the window
     the pin arm turns in and whatever the beam's trenches cut off): the arcs where a circle just outside
     r_s = r_p + g (by 2 tol: the profile is circumscribed, geometry.annular_sector) runs inside its silicon.
-    `rounding_um`: the link clean-up rounds the profile's two corners at each end of an arc with this radius
-    (memsyn_cli.layout.build.clean), so the circular face ends that much earlier."""
+    `rounding_um`: the link clean-up rounds the profile's corner at each end of an arc with this radius
+    (memsyn_cli.layout.build.clean), so the circular face ends where that rounding touches it (a radial end
+    face: asin(ρ / (r_s + ρ)) earlier)."""
     from shapely.geometry import LineString
 
     from memsyn_cli.hinges import geometry
@@ -260,7 +299,8 @@ def socket_arcs(h, tol: float, rounding_um: float = 0.0) -> tuple[tuple[float, f
         a0, sw = (a[0], a[-1] - a[0]) if a[-1] >= a[0] else (a[-1], a[0] - a[-1])
         raw.append([a0 % TWO_PI, sw])
     arcs = _merge(raw)
-    trim = rounding_um / r
+    r_s = h.pin_radius_um + h.gap_um
+    trim = math.asin(min(1.0, rounding_um / (r_s + rounding_um)))  # the rounding's tangent point on the arc
     return tuple((a0 + trim, sw - 2 * trim) for a0, sw in arcs if sw > 2 * trim)
 
 
@@ -298,7 +338,7 @@ def contacts_of(index: dict[str, int], hinges, spec, process=None) -> list[PinSo
         scale = float(kt[1]) if kt else h.rotational_stiffness_uNum_per_rad / h.beam.radius_um ** 2
         out.append(PinSocket(h.joint, index.get(h.pin_link, fr.GROUND), index.get(h.socket_link, fr.GROUND),
                              tuple(h.joint_xy_um), h.pin_radius_um, h.pin_radius_um + h.gap_um,
-                             socket_arcs(h, tol, rounding), spec.hinges.friction, scale))
+                             socket_arcs(h, tol, rounding), spec.hinges.friction, scale, rounding))
     return out
 
 
@@ -309,16 +349,14 @@ class Bearing:
     """One joint's contact over the march (per step, in the steps' order)."""
 
     joint: str
-    normal_uN: list[float]
-    friction_uN: list[float]
-    angle_deg: list[float | None]  # contact direction in the socket link's frame where it bears
-    offset_um: list[float]  # |pin centre − socket centre|: within the clearance g while the socket holds
-    sliding_um: list[float]  # accumulated |Δs| from the drawn configuration outward
+    force_uN: list[float]  # |resultant of the socket's forces on the pin|
+    normal_uN: list[float]  # Σ N over its contact points (the arc and the arc ends' roundings)
+    friction_uN: list[float]  # Σ |τ|
+    angle_deg: list[float | None]  # where it bears hardest, socket frame (an arc end's angle on its end)
+    on_end: list[bool]  # bearing hardest on the rounding at an arc's end
+    offset_um: list[float]  # |pin centre − socket centre|: within the clearance g while the arc holds it
+    sliding_um: list[float]  # accumulated |Δs| of its bearing points from the drawn configuration outward
     clearance_um: float
-
-    @property
-    def force_uN(self) -> np.ndarray:
-        return np.hypot(self.normal_uN, self.friction_uN)
 
     def bears(self) -> np.ndarray:
         return np.asarray(self.normal_uN) > 0
@@ -331,15 +369,19 @@ def report(states: list, contacts: list[PinSocket], t: np.ndarray) -> list[Beari
     i0 = int(np.argmin(np.abs(t)))
     for k, ps in enumerate(contacts):
         cs = [s.contact for s in states]
-        N = np.array([c.N[k] for c in cs])
-        slip = np.where([c.mode[k] != INACTIVE for c in cs], np.abs([c.slip[k] for c in cs]), 0.0)
+        pts = np.nonzero(cs[0].owner == k)[0]
+        N = np.array([c.N[pts] for c in cs])  # (steps, points)
+        slip = np.array([np.sum(np.abs(c.slip[pts]) * (c.mode[pts] != INACTIVE)) for c in cs])
         slip[i0] = 0.0
         acc = np.zeros(len(t))
         acc[i0:] = np.cumsum(slip[i0:])
         acc[:i0 + 1] = np.cumsum(slip[:i0 + 1][::-1])[::-1]
-        out.append(Bearing(ps.joint, N.tolist(), [float(c.tau[k]) for c in cs],
-                           [math.degrees(c.angle[k]) if n > 0 else None for c, n in zip(cs, N)],
-                           [ps.gap_um - float(c.gap[k]) for c in cs], acc.tolist(), ps.gap_um))
+        top = [pts[int(np.argmax(n))] for n in N]
+        out.append(Bearing(ps.joint, [float(np.hypot(*c.force[pts].sum(0))) for c in cs], N.sum(1).tolist(),
+                           [float(np.sum(np.abs(c.tau[pts]))) for c in cs],
+                           [math.degrees(c.angle[j]) if c.N[j] > 0 else None for c, j in zip(cs, top)],
+                           [bool(c.N[j] > 0 and j != pts[0]) for c, j in zip(cs, top)],
+                           [float(c.offset[k]) for c in cs], acc.tolist(), ps.gap_um))
     return out
 
 
@@ -350,20 +392,21 @@ def bearing_check(bearings: list[Bearing], inside: np.ndarray, rtol: float = 1e-
     from memsyn_cli.checks import check
 
     def out_of(b, sel):  # the centre outside its clearance, or a force that is not finite
-        return not (np.all(np.isfinite(b.force_uN[sel])) and np.all(np.asarray(b.offset_um)[sel] <= b.clearance_um * (1 + rtol)))
+        return not (np.all(np.isfinite(np.asarray(b.force_uN)[sel]))
+                    and np.all(np.asarray(b.offset_um)[sel] <= b.clearance_um * (1 + rtol)))
 
     everywhere = np.ones(len(inside), bool)
     bad = [b.joint for b in bearings if out_of(b, inside)]
     beyond = [b.joint for b in bearings if b.joint not in bad and out_of(b, everywhere)]
-    fmax = lambda b, sel: float(np.max(b.force_uN[sel], initial=0.0))  # noqa: E731
+    fmax = lambda b, sel: float(np.max(np.asarray(b.force_uN)[sel], initial=0.0))  # noqa: E731
     worst = max(bearings, key=lambda b: fmax(b, inside))
     worst_all = max(bearings, key=lambda b: fmax(b, everywhere))
     bears = [b.joint for b in bearings if np.any(b.bears()[inside])]
     detail = (f"bearing pins: {', '.join(bears) or 'none'} bear inside the motion, largest contact force "
               f"{fmax(worst, inside):.3g} µN (joint {worst.joint}); {fmax(worst_all, everywhere):.3g} µN (joint "
               f"{worst_all.joint}) over the motion × margin; ")
-    detail += (f"the centre of joint {', '.join(bad)} leaves its clearance inside the motion (the pin passes "
-               f"through the socket's window, where no concave profile is drawn)" if bad else
+    detail += (f"the centre of joint {', '.join(bad)} leaves its clearance inside the motion (into the window of "
+               f"its socket, where no concave profile is drawn: through it, or bearing on the profile's end)" if bad else
                "every joint's centre stays within its clearance over the motion")
     if beyond:
         detail += f" (joint {', '.join(beyond)} leaves it in the margin beyond the motion)"

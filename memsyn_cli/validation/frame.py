@@ -425,7 +425,7 @@ class Device:
         """`solve` with bearing contacts: Newton on the primal–dual active set (memsyn_cli.validation.contact).
         Converged when a correction is below tol with the active set unchanged over it."""
         pr, nB = self.pairs, 3 * self.bodies.n
-        ref = pr.reference(None if prev is None else prev.q, nB)
+        ref = None if prev is None else prev.q
         z = np.c_[prev.contact.N, prev.contact.tau] if prev is not None and prev.contact is not None else np.zeros((pr.n, 2))
         last = None
         for it in range(1, max_iter + 1):
