@@ -426,13 +426,13 @@ def measure(m: Model, samples: list[Sample], ok: bool, spec, kinematics: dict, r
         by = {b.joint: b for b in bearings}
         for i, h in enumerate(hv):
             b = by[h.joint]
-            f = b.force_uN
+            f = np.asarray(b.force_uN)
             k = int(np.argmax(f))
             hv[i] = h.model_copy(update={"contact_force_uN_max": float(f[k]), "sliding_um": float(max(b.sliding_um)),
                                          "bearing_angle_deg": b.angle_deg[k]})
-        curves["bearing"] = {b.joint: {"normal_uN": b.normal_uN, "friction_uN": b.friction_uN,
-                                       "angle_deg": b.angle_deg, "offset_um": b.offset_um,
-                                       "sliding_um": b.sliding_um} for b in bearings}
+        curves["bearing"] = {b.joint: {"force_uN": b.force_uN, "normal_uN": b.normal_uN,
+                                       "friction_uN": b.friction_uN, "angle_deg": b.angle_deg, "on_end": b.on_end,
+                                       "offset_um": b.offset_um, "sliding_um": b.sliding_um} for b in bearings}
     curves["gap_um"] = {j: g.tolist() for j, g in gaps_all.items()}
     curves["peak_strain"] = strains.max(1).tolist()
     v["hinges"] = hv
