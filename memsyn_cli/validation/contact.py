@@ -7,16 +7,20 @@ a concave arc of radius r_s = r_p + g on the socket link; in the conjugate-surfa
 the spring and the pair carries load when it closes, a contact "whose contact depends on load conditions"
 (Verotti, Crescenzi, Balucani, Belfiore, J. Mech. Des. 137(1) 012301, 2015).
 
-Geometry. c = x_pin(J) − x_socket(J), the pin's centre seen from the socket's (both material points at J);
-ρ = |c|, n = c/ρ, t = ẑ × n. The penetration h = ρ − g (the contact asks h ≤ 0), the contact point on both
-circles along n. The socket exists only over its drawn arc (`PinSocket.arcs`, read off the drawn concave
-profile, see `socket_arcs`): where n, seen in the socket link's frame, falls in the window the pin arm passes
-through, there is nothing to bear on (the pin leaves through the window and the contact is open).
+Geometry (`Pairs`). The pin, a circle of radius r_p about J on the pin link, meets the socket's profile on
+the socket link: the concave arc of radius r_s about J, only where the pin's direction from the socket's
+centre lies on the arc as drawn (`PinSocket.arcs`, read off the drawn concave profile by `socket_arcs`: the
+window the pin arm turns in has no arc), and, at each end of a drawn arc, the convex rounding the link
+clean-up gives its corner (radius ρ; 0: a sharp corner). Each is a contact point of its own, with d = the
+pin's centre − that circle's centre: concave h = |d| − g, convex h = r_p + ρ − |d| (the contact asks h ≤ 0),
+so a pin at an arc's end bears on the end, a pin narrower than the window leaves through it, and a wider one
+is caught by both ends.
 
-Sliding. The arc-length coordinate of the contact point on the pin, r_p (φ − θ_pin), less the one on the
-socket, r_s (φ − θ_socket), with φ = atan2(c): s = −g φ − r_p θ_pin + r_s θ_socket, an exact function of the
-state (pure rolling of the pin in its socket is s = const). Its gradient at ρ = g is the virtual work of a
-tangential force at the contact point, so one multiplier τ along t is the friction force on the pin.
+Sliding. The arc-length coordinate of the contact point on the pin, r_p (ψ − θ_pin), less the one on the
+socket's circle, with ψ = atan2(d): concave s = −g ψ − r_p θ_pin + r_s θ_socket, convex
+s = (r_p + ρ) ψ − r_p θ_pin − ρ θ_socket, exact functions of the state (rolling without sliding keeps s).
+Their gradient at contact is the virtual work of a tangential force at the contact point, so one multiplier
+τ per point is its friction force.
 
 Laws, exact (no penalty): the normal force N ≥ 0, h ≤ 0, N h = 0; the friction |τ| ≤ μ N, stick (Δs = 0 since
 the previous converged state) or slip (τ = μ N sign Δs), solved by the primal–dual active set (semi-smooth
@@ -80,7 +84,7 @@ class ContactState:
     N: np.ndarray  # normal force on the pin, µN (≥ 0)
     tau: np.ndarray  # friction force on the pin, tangential, µN (|τ| ≤ μN)
     force: np.ndarray  # (points, 2) the point's force on the pin, world frame, µN
-    gap: np.ndarray  # clearance to that circle, µm (an arc's < 0 only beyond its drawn extent: not bearing)
+    gap: np.ndarray  # clearance to that circle, µm (an arc's < 0 only off its drawn extent, where it does not bear)
     angle: np.ndarray  # where it bears on the socket, socket frame, rad: the contact direction, or the arc end
     slip: np.ndarray  # Δs since the previous state, µm (sliding of the pin's surface on the socket's)
     mode: np.ndarray  # INACTIVE | STICK | SLIP
@@ -109,6 +113,7 @@ class Pairs:
         self.n = len(owner)
         self.P = np.array(P, float).reshape(-1, 2)
         self.convex = np.array(convex, bool)
+        self.arc = np.nonzero(~self.convex)[0]  # one concave arc per PinSocket, in their order
         self.end_angle = np.array([math.atan2(*(p - self.contacts[k].centre_um)[::-1]) % TWO_PI
                                    for k, p in zip(owner, self.P)])
         pick = lambda f: np.array([f(self.contacts[k]) for k in owner], float)  # noqa: E731
@@ -121,9 +126,9 @@ class Pairs:
         self.B = np.where(self.convex, -rad, pick(lambda c: c.r_socket_um))
         self.J = np.array([self.contacts[k].centre_um for k in owner], float).reshape(-1, 2)
         nB = 3 * bodies.n  # θ dof of each point's bodies; the ground's at dump columns past q[:nB]
-        self._tp = np.array([nB if self.contacts[k].pin == fr.GROUND else 3 * self.contacts[k].pin + 2 for k in owner], int)
-        self._ts = np.array([nB if self.contacts[k].socket == fr.GROUND else 3 * self.contacts[k].socket + 2
-                             for k in owner], int)
+        theta = lambda b: nB if b == fr.GROUND else 3 * b + 2  # noqa: E731
+        self._tp = np.array([theta(self.contacts[k].pin) for k in owner], int)
+        self._ts = np.array([theta(self.contacts[k].socket) for k in owner], int)
         self._sides = []  # (sign, θ dof, u_x dof, r₀) of the pin's side (J, +) and the socket's (P, −)
         for sign, th, pts, body in ((1.0, self._tp, self.J, [self.contacts[k].pin for k in owner]),
                                     (-1.0, self._ts, self.P, [self.contacts[k].socket for k in owner])):
@@ -160,34 +165,37 @@ class Pairs:
             H[:, j] -= sign * np.array([Rx, Ry])
         return G[:, :nB], H[:, :nB]
 
-    def evaluate(self, q: np.ndarray, nB: int, prev_q: np.ndarray | None) -> "Geo":
-        """Every point's penetration h, sliding Δs since prev_q (the drawn configuration if None) and where
-        it bears, at q (derivatives on demand). An arc whose direction is off its drawn extent does not
-        bear (h = −∞). A centred pin (d = 0: the drawn configuration) has no direction: its first touch is
-        radial."""
-        d, tp, ts = self.geometry(q, nB)
+    def reference(self, prev_q: np.ndarray | None, nB: int):
+        """The previous state's (ψ, known, θ_pin, θ_socket) per point, where a step's sliding starts (the
+        drawn configuration if None). A centred pin (d = 0, as drawn) has no direction: its first touch
+        is radial."""
         d0, tp0, ts0 = self.geometry(np.zeros(nB) if prev_q is None else prev_q, nB)
+        return np.arctan2(d0[:, 1], d0[:, 0]), np.hypot(d0[:, 0], d0[:, 1]) > 1e-9 * self.g, tp0, ts0
+
+    def evaluate(self, q: np.ndarray, nB: int, ref) -> "Geo":
+        """Every point's penetration h, sliding Δs since `ref` (`reference`) and where it bears, at q
+        (derivatives on demand)."""
+        d, tp, ts = self.geometry(q, nB)
+        psi0, known, tp0, ts0 = ref
         rho = np.maximum(np.hypot(d[:, 0], d[:, 1]), 1e-12 * self.g)
         psi = np.arctan2(d[:, 1], d[:, 0])
         where = np.where(self.convex, self.end_angle, (psi - ts) % TWO_PI)
         h = self.sh * (rho - self.L)
-        arc = np.nonzero(~self.convex)[0]
-        offset = rho[arc]
-        for k in arc:
-            if not self.contacts[self.owner[k]].on_socket(where[k]):
-                h[k] = -np.inf
-        known = np.hypot(d0[:, 0], d0[:, 1]) > 1e-9 * self.g
-        dpsi = np.where(known, (psi - np.arctan2(d0[:, 1], d0[:, 0]) + math.pi) % TWO_PI - math.pi, 0.0)
+        offset = rho[self.arc]
+        dpsi = np.where(known, (psi - psi0 + math.pi) % TWO_PI - math.pi, 0.0)
         ds = self.A * dpsi - self.rp * (tp - tp0) + self.B * (ts - ts0)
         return Geo(self, q[:nB].copy(), nB, d, rho, h, ds, where, offset)
 
     def modes(self, geo: "Geo", z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The active set at an iterate (q, z = [(N, τ)]): INACTIVE / STICK / SLIP and the slip's sign."""
+        """The active set at an iterate (q, z = [(N, τ)]): INACTIVE / STICK / SLIP and the slip's sign. An
+        arc bears only where the pin's direction lies on its drawn extent."""
         mode = np.zeros(self.n, int)
         sign = np.zeros(self.n)
         Nhat = z[:, 0] + self.cn * geo.h
         trial = z[:, 1] + self.cn * geo.ds
         for k in np.nonzero(Nhat > 0)[0]:
+            if not self.convex[k] and not self.contacts[self.owner[k]].on_socket(geo.where[k]):
+                continue
             if self.mu[k] > 0 and abs(trial[k]) <= self.mu[k] * Nhat[k]:
                 mode[k] = STICK
             else:
@@ -402,12 +410,18 @@ def bearing_check(bearings: list[Bearing], inside: np.ndarray, rtol: float = 1e-
     worst = max(bearings, key=lambda b: fmax(b, inside))
     worst_all = max(bearings, key=lambda b: fmax(b, everywhere))
     bears = [b.joint for b in bearings if np.any(b.bears()[inside])]
-    detail = (f"bearing pins: {', '.join(bears) or 'none'} bear inside the motion, largest contact force "
-              f"{fmax(worst, inside):.3g} µN (joint {worst.joint}); {fmax(worst_all, everywhere):.3g} µN (joint "
-              f"{worst_all.joint}) over the motion × margin; ")
-    detail += (f"the centre of joint {', '.join(bad)} leaves its clearance inside the motion (into the window of "
-               f"its socket, where no concave profile is drawn: through it, or bearing on the profile's end)" if bad else
-               "every joint's centre stays within its clearance over the motion")
+    detail = "bearing pins: "
+    if bears:
+        detail += (f"{', '.join(bears)} bear{'s' if len(bears) == 1 else ''} inside the motion, largest contact "
+                   f"force {fmax(worst, inside):.3g} µN (joint {worst.joint}); ")
+    else:
+        detail += "none bears inside the motion; "
+    detail += f"{fmax(worst_all, everywhere):.3g} µN (joint {worst_all.joint}) over the motion × margin; "
+    detail += (f"the centre of joint {', '.join(bad)} leaves its clearance inside the motion (into the window "
+               f"of its socket, where no concave profile is drawn: through it, or bearing on the profile's end)"
+               if bad else "every joint's centre stays within its clearance over the motion")
     if beyond:
-        detail += f" (joint {', '.join(beyond)} leaves it in the margin beyond the motion)"
+        many = len(beyond) > 1
+        detail += (f" ({'joints' if many else 'joint'} {', '.join(beyond)} leave{'' if many else 's'} it in the "
+                   f"margin beyond the motion)")
     return check("validation-contact", not bad, detail, bad[0] if bad else None)

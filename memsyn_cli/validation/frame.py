@@ -16,6 +16,11 @@ u = u_b + (R(θ_b) − I) r₀, θ = θ_b; its force f maps onto the body throug
 [0, 1]], and the tangent gains f_xy · R″(θ_b) r₀ = −f_xy · R(θ_b) r₀ on θ_b θ_b (the second
 derivative of the rigid map). Equilibrium with the drivers: f_int(q) − G(q)ᵀ λ = 0, g(q) = u,
 solved by Newton on (q, λ) with the exact tangent [[K − Σ λ_i H_i, −Gᵀ], [G, 0]].
+
+Bearing pins (`Device.contacts`, memsyn_cli.validation.contact): unilateral pin–socket contacts with Coulomb
+friction between two bodies, so they enter the condensed body system only: each active contact point adds
+its normal force N (and, while it sticks, its friction τ) as unknowns, h = 0 (and Δs = 0) as equations, and
+N ∇h + τ ∇s with their Hessians to the bodies' rows; the active set is re-chosen every Newton iteration.
 """
 
 from __future__ import annotations
@@ -425,8 +430,9 @@ class Device:
         """`solve` with bearing contacts: Newton on the primal–dual active set (memsyn_cli.validation.contact).
         Converged when a correction is below tol with the active set unchanged over it."""
         pr, nB = self.pairs, 3 * self.bodies.n
-        ref = None if prev is None else prev.q
-        z = np.c_[prev.contact.N, prev.contact.tau] if prev is not None and prev.contact is not None else np.zeros((pr.n, 2))
+        ref = pr.reference(None if prev is None else prev.q, nB)
+        seen = prev is not None and prev.contact is not None
+        z = np.c_[prev.contact.N, prev.contact.tau] if seen else np.zeros((pr.n, 2))  # (N, τ) per contact point
         last = None
         for it in range(1, max_iter + 1):
             geo = pr.evaluate(q, nB, ref)
@@ -449,7 +455,8 @@ class Device:
 
     def _newton_step(self, q, lam, u, load=None, contact=None):
         """(dq, dλ, dλ/du) of one Newton step, by static condensation of the beams' inner nodes; with
-        `contact`, the contacts' blocks (K, r, columns, rows, rhs: contact.Pairs.blocks), also dz, their unknowns."""
+        `contact`, the contacts' blocks (K, r, columns, rows, rhs: contact.Pairs.blocks), also dz, their
+        unknowns."""
         U, a, Rr = self.nodes(q)
         st = self.el.evaluate_pairs(self.X[self.ea] + U[self.ea, :2], self.X[self.eb] + U[self.eb, :2],
                                     U[self.ea, 2], U[self.eb, 2])
