@@ -428,8 +428,8 @@ def measure(m: Model, samples: list[Sample], ok: bool, spec, kinematics: dict, r
             b = by[h.joint]
             f = np.asarray(b.force_uN)
             k = int(np.argmax(f))
-            hv[i] = h.model_copy(update={"contact_force_uN_max": float(f[k]), "sliding_um": float(max(b.sliding_um)),
-                                         "bearing_angle_deg": b.angle_deg[k]})
+            hv[i] = h.model_copy(update={"contact_force_uN_max": float(f[k]), "bearing_angle_deg": b.angle_deg[k],
+                                         "sliding_um": float(max(b.sliding_um))})
         curves["bearing"] = {b.joint: {"force_uN": b.force_uN, "normal_uN": b.normal_uN,
                                        "friction_uN": b.friction_uN, "angle_deg": b.angle_deg, "on_end": b.on_end,
                                        "offset_um": b.offset_um, "sliding_um": b.sliding_um} for b in bearings}

@@ -31,9 +31,12 @@ class HingeValidation(Strict):
     min_gap_um: float  # pin-socket clearance left: socket inner radius − pin radius − |pin centre − socket centre|
     joint_separation_um_max: float  # largest |pin centre − socket centre| (the joint pulled apart)
     peak_step: int  # where the peak strain is
-    contact_force_uN_max: float | None = None  # hinges.contact bearing: largest |pin-socket force| (normal and friction)
-    sliding_um: float | None = None  # bearing: the pin's surface sliding on the socket's, from the drawn configuration out
-    bearing_angle_deg: float | None = None  # bearing: contact direction in the socket link's frame at that force
+    # hinges.contact bearing (memsyn_cli.validation.contact): the largest resultant of the socket's forces on the pin,
+    # the pin's surface sliding on the socket's from the drawn configuration out (the farther of the two
+    # directions), and where it bears at that force (socket link's frame; an arc end's angle on its end)
+    contact_force_uN_max: float | None = None
+    sliding_um: float | None = None
+    bearing_angle_deg: float | None = None
     strain_along_beam: list[float] = Field(default_factory=list)  # per element at peak_step, from the beam's start
     beam_s_um: list[float] = Field(default_factory=list)  # arc length of each element's midpoint
 
