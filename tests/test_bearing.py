@@ -282,3 +282,29 @@ def test_the_drawn_device_bears_instead_of_failing_at_first_touch(log10):
                 for j, c in bearing.curves["bearing"].items()]
     whole = ct.bearing_check(bearings, np.ones(len(inside), bool))
     assert not whole.passed and whole.location in ("E", "M")
+
+
+def test_the_drawn_device_conserves_energy_while_its_pin_bears(log10):
+    """Torque-driven from the drawn configuration to −13.5° (joint L bears from about −10.8° on, up to
+    ~70 µN): ∫ T dφ = strain energy + friction dissipation, the trapezoidal error falling as h²
+    (1.4e-3 → 3.3e-4 of the work at 20 → 40 steps); a contact that did work would break it."""
+    from memsyn_cli.validation import analysis as an
+
+    spec, design = log10
+    on = spec.model_copy(update={"hinges": spec.hinges.model_copy(update={"contact": "bearing"})})
+    drawn = design.prb.scaled(design.scale)
+    m = an.build(drawn, design.hinges, materials.resolve(spec.material), spec.process.depth_um, on.validation,
+                 an.roles(drawn, "freudenstein"), spec=on, process=on.process)
+    errs = []
+    for n in (20, 40):
+        samples, ok = an.march(m, np.linspace(math.radians(-13.5), 0.0, n + 1))
+        assert ok
+        s = samples[::-1]  # outward from the drawn configuration
+        T, u = np.array([x.state.lam[0] for x in s]), np.array([x.u[0] for x in s])
+        W = float(np.sum(0.5 * (T[1:] + T[:-1]) * np.diff(u)))
+        D = sum(float(np.sum(0.5 * (b.state.contact.tau + a.state.contact.tau) * b.state.contact.slip
+                             * (b.state.contact.mode != ct.INACTIVE))) for a, b in zip(s[:-1], s[1:]))
+        assert max(x.state.contact.N.max() for x in s) > 50.0 and D > 0
+        errs.append((W - m.device.energy(s[-1].state) - D) / W)
+    assert abs(errs[1]) <= 5e-4 and errs[0] / errs[1] >= 3.5
+    assert abs(4 * errs[1] - errs[0]) / 3 <= 5e-5
