@@ -33,6 +33,9 @@ class ValidationSpec(Strict):
     # function generators (freudenstein): shift the synthesis's output targets by the drawn device's error and
     # re-synthesise until the device, not its linkage, meets the targets (memsyn_cli.kinematics.compensate)
     compensate: StrictBool = True
+    # the drawn device's first in-plane modes about its rest state (memsyn_cli.validation.modal)
+    modal: StrictBool = True
+    min_mode_ratio: Positive = Field(3.0, ge=1.0, le=1e3)  # first parasitic mode / mechanism mode, at least
 
     @model_validator(mode="after")
     def _force(self):
