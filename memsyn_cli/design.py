@@ -8,7 +8,7 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from memsyn_cli import __version__
 from memsyn_cli.checks import Check
-from memsyn_cli.design_loop import LoopRound
+from memsyn_cli.design_loop import CandidateRecord, DesignChoice, LoopRound
 from memsyn_cli.kinematics.compensate import Compensation
 from memsyn_cli.hinges.model import Hinge
 from memsyn_cli.layout.model import Layout
@@ -34,6 +34,8 @@ class Design(BaseModel):
     design_loop: list[LoopRound] = Field(default_factory=list)  # every round of the design loop, in order
     validation: Validation | None = None  # kinetostatic validation of the drawn device (issue 9)
     compensation: Compensation | None = None  # compliance-compensated synthesis (function generators, issue 10)
+    design: DesignChoice | None = None  # the design search: objective, its value, the die, which candidate and why
+    candidates: list[CandidateRecord] = Field(default_factory=list)  # every candidate linkage the search judged
     checks: list[Check] = Field(default_factory=list)
 
     @model_validator(mode="after")

@@ -59,14 +59,58 @@ class LoopRound(Strict):
     """One round of the design loop, as design.json `design_loop[]` records it."""
 
     round: int
+    candidate: int = 1  # the linkage judged: its rank by the synthesis's linkage measures (candidates[].rank)
     scale: float
     sweep_deg: float
-    changed: str  # what this round changed from the one before
+    hinge: str = ""  # the hinge variant judged: its update of the spec's hinges (e.g. "sweep_deg 220")
+    changed: str  # what this round changed from the candidate's round before
     reached: Literal["hinges", "drawn", "validated"]  # the last stage it was judged at
     passed: bool
     failed: list[str] = Field(default_factory=list)  # the checks that stopped it
     figures: dict[str, float] = Field(default_factory=dict)
     stop: str = ""  # why the loop went on, or stopped, after this round
+
+
+class CandidateRecord(Strict):
+    """One linkage the design search judged, as design.json `candidates[]` records it."""
+
+    rank: int  # by the synthesis's cheap linkage measures, 1 = best (kinematics `candidate.rank`)
+    freedoms: dict[str, Any] = Field(default_factory=dict)  # what the synthesis chose freely (start angles, branch, ...)
+    measures: dict[str, float] = Field(default_factory=dict)  # the linkage measures it was ranked by
+    reached: Literal["linkage", "hinges", "drawn", "validated"]  # how far its best design got ("linkage": never placed)
+    scale: float | None = None  # the drawn scale of its best design
+    sweep_deg: float | None = None  # and its hinge sweep
+    hinge: str = ""  # its hinge variant
+    die_um: tuple[float, float] | None = None  # its drawn silicon's bounding box [x, y] (µm), when it was drawn
+    figures: dict[str, float] = Field(default_factory=dict)  # target error, input torque, strain of its best design
+    objective_value: float | None = None  # by design.objective (area mm², torque µN·µm or µN, margin), when passed
+    passed: bool
+    rounds: list[int] = Field(default_factory=list)  # its rounds in design_loop[]
+    verdict: str  # "chosen: why", or why it lost
+
+
+class DesignChoice(Strict):
+    """design.json `design`: what the search optimised, and what it chose."""
+
+    objective: Literal["area", "torque", "margin"]
+    objective_unit: str  # mm² (die bounding box), µN·µm or µN (validated input torque or force), 1 (margin)
+    objective_value: float | None = None  # the chosen design's; None when nothing passed or it was not measured
+    die_um: tuple[float, float] | None = None  # bounding box of the drawn silicon, device and anchor layers [x, y]
+    chosen: int  # candidates[].rank of the linkage drawn
+    why: str
+
+
+@dataclass(frozen=True)
+class Candidate:
+    """A linkage the search may draw: its PRB linkage, the validation of a device drawn from it and its compensator."""
+
+    prb: PrbLinkage
+    validate: Callable | None = None  # (scale, hinges) -> Validation; None: validation off
+    compensation: comp_.Compensator | None = None  # function generators: the compensation of this linkage
+    rank: int = 1
+    freedoms: dict = field(default_factory=dict)
+    measures: dict = field(default_factory=dict)
+    checks: tuple = ()  # the synthesis's own checks of this linkage
 
 
 @dataclass(frozen=True)
@@ -91,11 +135,22 @@ class Outcome:
         return all(c.passed for c in self.checks)
 
 
+@dataclass(frozen=True)
+class Search:
+    """The design search's result: the design drawn, which candidate it is, and every candidate's record."""
+
+    outcome: Outcome
+    index: int  # position in the candidates given of the one drawn
+    records: list[CandidateRecord]
+    choice: DesignChoice
+
+
 @dataclass
 class _Judged:
     """A candidate judged as far as it got."""
 
     scale: float
+    variant: tuple  # the hinge variant: its update of the spec's hinges, as sorted (key, value) items
     sweep: float
     hinges: list[Hinge]
     checks: list[Check]
@@ -106,6 +161,7 @@ class _Judged:
     linkage: Any = None  # the compensated KinematicsResult drawn (None: the synthesis's linkage)
     hinge_checks: list[Check] = field(default_factory=list)  # the checks judged without polygons
     compensation: comp_.Compensation | None = None  # the compensation run that drew this linkage, or tried to
+    validation_checks: list[Check] = field(default_factory=list)  # the validation's checks and the ceilings on it
 
     @property
     def passed(self) -> bool:
@@ -118,10 +174,20 @@ class _Judged:
         return sorted({c.name for c in self.checks if not c.passed and c.name in scales.SCALE_FREE})
 
 
-def _sweeps(hspec) -> tuple[float, ...]:
-    if "sweep_deg" in hspec.model_fields_set:
-        return (float(hspec.sweep_deg),)
-    return tuple(dict.fromkeys((*SWEEPS_DEG, float(hspec.sweep_deg))))
+def variants(hspec) -> list[tuple]:
+    """The hinge variants the search may try, as updates of the spec's hinges (sorted items), the one that keeps
+    its centre best first: the arc's sweeps (unless hinges.sweep_deg is given), then every other hinge type
+    memsyn_cli.hinges.substitute knows that hinges.type allows, each sized as the substitution sizes it."""
+    sweeps = ((float(hspec.sweep_deg),) if "sweep_deg" in hspec.model_fields_set
+              else tuple(dict.fromkeys((*SWEEPS_DEG, float(hspec.sweep_deg)))))
+    types = [t for t in substitute.HINGE_TYPES if hspec.type in ("auto", t)]
+    out = [(("sweep_deg", w),) for w in sweeps] if "arc" in types or not types else []
+    out += [(("type", t),) for t in types if t != "arc"]
+    return out
+
+
+def _label(variant: tuple) -> str:
+    return ", ".join(f"{k} {v:g}" if isinstance(v, float) else f"{k} {v}" for k, v in variant)
 
 
 def _hinge_figures(prb: PrbLinkage, hinges: list[Hinge]) -> dict[str, float]:
@@ -143,8 +209,24 @@ class _Learnt:
         return bool(self.strain or self.gap)
 
 
+def die_um(drawn: build.Drawn | None) -> tuple[float, float] | None:
+    """The drawn silicon's bounding box [x, y] (µm): every body and beam (the device layer; the anchors are the
+    ground bodies, inside it)."""
+    if drawn is None:
+        return None
+    b = np.array([g.bounds for g in (*drawn.bodies.values(), *drawn.beams.values()) if not g.is_empty])
+    return float(b[:, 2].max() - b[:, 0].min()), float(b[:, 3].max() - b[:, 1].min())
+
+
+def linkage_span_um(prb: PrbLinkage, s: float) -> tuple[float, float]:
+    """The joints' bounding box at the drawn configuration, scaled: a lower bound of the die at scale s (every
+    joint lies inside the silicon drawn around it)."""
+    xy = np.array([j.xy_um for j in prb.joints.values()]) * s
+    return float(np.ptp(xy[:, 0])), float(np.ptp(xy[:, 1]))
+
+
 class _Candidates:
-    """Judging one candidate stage by stage. Hinge sizes are scale-free: kept per (sweep, adjustments)."""
+    """Judging one linkage stage by stage. Hinge sizes are scale-free: kept per (variant, adjustments)."""
 
     def __init__(self, prb, spec, material, process=None, hspec=None, linkage=None, shift=None):
         self.prb, self.spec, self.material = prb, spec, material
@@ -155,44 +237,69 @@ class _Candidates:
         self.compensation: comp_.Compensation | None = None  # the record of the run that chose this linkage
         self._sizes: dict = {}
 
-    def sizes(self, sweep: float, learnt: _Learnt | None = None):
+    def hinge_spec(self, variant: tuple):
+        return self.hspec.model_copy(update=dict(variant))
+
+    def sizes(self, variant: tuple, learnt: _Learnt | None = None):
         learnt = learnt or _Learnt()
-        key = (sweep, tuple(sorted(learnt.strain.items())), tuple(sorted(learnt.gap.items())))
+        key = (variant, tuple(sorted(learnt.strain.items())), tuple(sorted(learnt.gap.items())))
         if key not in self._sizes:
-            hs = self.hspec.model_copy(update={"sweep_deg": sweep})
-            self._sizes[key] = substitute.size(self.prb, self.material, self.process, hs, self.spec.layout,
-                                               learnt.strain, learnt.gap)
+            self._sizes[key] = substitute.size(self.prb, self.material, self.process, self.hinge_spec(variant),
+                                               self.spec.layout, learnt.strain, learnt.gap)
         return self._sizes[key]
 
-    def cheap(self, s: float, sweep: float, learnt: _Learnt | None = None) -> _Judged:
+    def cheap(self, s: float, variant: tuple, learnt: _Learnt | None = None) -> _Judged:
         """Place the hinges and judge them without polygons."""
         scaled = self.prb.scaled(s)
-        hinges = substitute.place(scaled, self.sizes(sweep, learnt), self.material, self.process)
-        hs = self.hspec.model_copy(update={"sweep_deg": sweep})
+        hinges = substitute.place(scaled, self.sizes(variant, learnt), self.material, self.process)
+        hs = self.hinge_spec(variant)
         hc = substitute.checks(hinges, self.material, scaled, hs)
-        return _Judged(s, sweep, hinges, hc, "hinges", figures=_hinge_figures(scaled, hinges), linkage=self.linkage,
-                       hinge_checks=hc, compensation=self.compensation)
+        return _Judged(s, variant, float(hs.sweep_deg), hinges, hc, "hinges", figures=_hinge_figures(scaled, hinges),
+                       linkage=self.linkage, hinge_checks=hc, compensation=self.compensation)
 
     def draw(self, j: _Judged, tol: float) -> _Judged:
         d = build.draw(self.prb.scaled(j.scale), j.hinges, tol, self.process.trench_um, self.process.min_line_um,
                        self.process)
-        return dataclasses.replace(j, checks=j.hinge_checks + d.checks, reached="drawn", drawn=d)
+        die = die_um(d)
+        figures = {**j.figures, "die_x_um": die[0], "die_y_um": die[1]} if die else j.figures
+        return dataclasses.replace(j, checks=j.hinge_checks + d.checks + _die_ceiling(die, self.spec.design),
+                                   reached="drawn", drawn=d, figures=figures)
 
-    def drawn(self, s: float, sweep: float, learnt: _Learnt) -> _Judged:
+    def drawn(self, s: float, variant: tuple, learnt: _Learnt) -> _Judged:
         """Cheap, then drawn with coarse arcs: as far as the candidate passes (what validation needs)."""
-        j = self.cheap(s, sweep, learnt)
+        j = self.cheap(s, variant, learnt)
         return self.draw(j, COARSE_TOL_UM) if j.passed else j
 
     def final(self, j: _Judged, tol: float) -> _Judged:
         """A candidate that passed everything, drawn at the spec's arc tolerance (the layout written) and
         judged again on those polygons; its validation kept (it depends on the hinges, not the polygons)."""
         d = self.draw(j, tol)
-        v = list(j.validation.checks) if j.validation is not None else []
-        return dataclasses.replace(d, checks=d.checks + v, reached=j.reached, validation=j.validation)
+        return dataclasses.replace(d, checks=d.checks + j.validation_checks, reached=j.reached,
+                                   validation=j.validation)
 
-    def fits(self, s: float, sweep: float) -> _Judged:
+    def fits(self, s: float, variant: tuple) -> _Judged:
         """Whether the candidate fits as first sized (no validation)."""
-        return self.drawn(s, sweep, _Learnt())
+        return self.drawn(s, variant, _Learnt())
+
+
+def _die_ceiling(die, dspec) -> list[Check]:
+    if dspec.max_die_um is None or die is None:
+        return []
+    (x, y), (mx, my) = die, dspec.max_die_um
+    return [check("design-max-die", x <= mx and y <= my, f"the drawn silicon spans {x:.0f} × {y:.0f} µm "
+                  f"(design.max_die_um {mx:g} × {my:g} µm)")]
+
+
+def _input_ceilings(v, dspec) -> list[Check]:
+    out = []
+    for key, limit, unit in (("input_torque_uNum_max", dspec.max_input_torque_uNum, "µN·µm"),
+                             ("input_force_uN_max", dspec.max_input_force_uN, "µN")):
+        val = getattr(v, key, None)
+        if limit is not None and val is not None:
+            name = "design-max-input-" + ("torque" if "torque" in key else "force")
+            out.append(check(name, val <= limit, f"the drawn device needs {val:.4g} {unit} at its input "
+                             f"(design.{key.replace('input_', 'max_input_').removesuffix('_max')} {limit:g} {unit})"))
+    return out
 
 
 Validate = Callable[[float, list[Hinge]], Any]  # (drawn scale, hinges as placed) -> Validation (with .checks)
@@ -200,131 +307,318 @@ MAX_RESIZE = 4  # rounds of re-sizing one candidate's hinges from its validation
 MAX_GROWTH = 2.0  # a re-size lengthens a beam by at most this factor per round
 
 
+@dataclass
+class _Run:
+    """One candidate linkage through the search: its state across the scales (its rounds go to the shared list)."""
+
+    cand: Candidate
+    cands: _Candidates
+    variants: list[tuple]
+    rounds: list[LoopRound]  # design_loop[], shared by every candidate
+    learnt: _Learnt = field(default_factory=_Learnt)  # strain factors carry across scales (err on the safe side)
+    best: _Judged | None = None  # the best judged so far, when none passed
+    passed: _Judged | None = None  # its first design that passes every check (the smallest scale, first variant)
+    floor: float = 0.0  # the smallest scale its validated error asks for (angles only)
+    seen: list = field(default_factory=list)  # (scale, its target error there), to learn how the error falls
+    cap: float | None = None  # a scale at which its die already exceeds design.max_die_um
+    stopped: str = ""  # why the search stopped judging it ("": still judged)
+    prev: tuple | None = None
+    note: str = ""  # what the last decision changed besides scale and hinge variant
+    mine: list[int] = field(default_factory=list)  # its round numbers
+
+    @property
+    def live(self) -> bool:
+        return self.passed is None and not self.stopped
+
+    def record(self, j: _Judged, stop: str, what: str | None = None) -> None:
+        self.note = self.note if what is None else what
+        if self.prev is None:
+            changed = "first candidate" if not self.rounds else f"linkage #{self.cand.rank}: its first round"
+        else:
+            what = [f"scale {self.prev[0]:g} → {j.scale:g}"] if j.scale != self.prev[0] else []
+            what += [f"hinge {_label(self.prev[1])} → {_label(j.variant)}"] if j.variant != self.prev[1] else []
+            what += [self.note] if self.note else []
+            changed = ", ".join(what) or "nothing"
+        self.prev, self.note = (j.scale, j.variant), ""
+        self.rounds.append(LoopRound(round=len(self.rounds) + 1, candidate=self.cand.rank, scale=j.scale,
+                                     sweep_deg=j.sweep, hinge=_label(j.variant), changed=changed, reached=j.reached,
+                                     passed=j.passed, failed=j.failed(), figures=j.figures, stop=stop))
+        self.mine.append(len(self.rounds))
+
+    def then(self, stop: str) -> None:  # its last round was recorded by the compensation: add what the loop did next
+        k = self.mine[-1] - 1
+        self.rounds[k] = self.rounds[k].model_copy(update={"stop": f"{self.rounds[k].stop}; then {stop}"})
+
+    def keep(self, j: _Judged) -> None:
+        """The best candidate so far when none passes: validated beats drawn beats placed; among validated, the one
+        that misses its budget by least (_worse)."""
+        b = self.best
+        if j.validation is not None:
+            if b is None or b.validation is None or _worse(b, j):
+                self.best = j
+        elif b is None or b.reached == "hinges" and j.reached != "hinges":
+            self.best = j
+
+
 def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate | None = None,
            compensation: comp_.Compensator | None = None) -> Outcome:
-    """Hinges and drawing for a PRB linkage: the first candidate that passes every check, the
-    smallest scale first (only the spec's, for a task of positions), each scale's hinge variants
-    in turn. `validate(scale, hinges)` returns the drawn device's validation (an object with
-    `.checks`); where it misses its target and a `compensation` is given (function generators),
-    the linkage is re-synthesised through compensated targets (`_compensate`); where it fails on
-    strain or on a closing gap, the same candidate is re-sized from what it measured (learn) before
-    the loop moves on; without `validate` the loop stops at the drawn device."""
-    lspec = spec.layout
-    cands = _Candidates(prb, spec, material)
+    """Hinges and drawing for one PRB linkage (the design search over a single candidate)."""
+    return search([Candidate(prb, validate, compensation)], spec, material, angles=angles).outcome
+
+
+def search(cands: list[Candidate], spec, material, *, angles: bool, exhaustive: bool = False) -> Search:
+    """The design search: the candidate linkages (best first by their linkage measures) drawn and validated, each
+    at the smallest scale first, every candidate and hinge variant judged at a scale before the scale is raised
+    (angles only; `_at_scale` is one candidate's loop at one scale). A candidate that fails a check no scale mends
+    (a crossing, a hinge that cannot fit its rotation) is dropped, never grown; none is drawn beyond
+    design.max_die_um. Each candidate's design is its first that passes; the chosen one is the best of those by
+    design.objective. For `area`, a candidate whose linkage alone (its joints' span) would be larger at the next
+    scale than the best die found is not drawn there (it cannot win: the die grows with the scale);
+    `exhaustive=True` judges every candidate to its own first pass instead (the tests' reference)."""
     rounds: list[LoopRound] = []
-    sweeps = list(_sweeps(spec.hinges))
-    best: _Judged | None = None
-    prev: tuple[float, float] | None = None
-    # learnt from validations. Strain factors carry to later candidates (the joint forces shrink as the
-    # device grows, so they err on the safe side); a widened clearance is one candidate's own
-    learnt = _Learnt()
-    note = ""  # what the last decision changed besides scale and sweep
-
-    def record(j: _Judged, stop: str, what: str | None = None) -> None:
-        nonlocal prev, note
-        note = note if what is None else what
-        if prev is None:
-            changed = "first candidate"
-        else:
-            what = [f"scale {prev[0]:g} → {j.scale:g}"] if j.scale != prev[0] else []
-            what += [f"hinge sweep {prev[1]:g}° → {j.sweep:g}°"] if j.sweep != prev[1] else []
-            what += [note] if note else []
-            changed = ", ".join(what) or "nothing"
-        prev, note = (j.scale, j.sweep), ""
-        rounds.append(LoopRound(round=len(rounds) + 1, scale=j.scale, sweep_deg=j.sweep, changed=changed,
-                                reached=j.reached, passed=j.passed, failed=j.failed(), figures=j.figures, stop=stop))
-
-    def then(stop: str) -> None:  # the last round was recorded by the compensation: add what the loop did next
-        rounds[-1] = rounds[-1].model_copy(update={"stop": f"{rounds[-1].stop}; then {stop}"})
-
-    def done(j: _Judged) -> Outcome:
-        return _finish(j, rounds, angles, lspec, ok=True, text=_chosen(j, lspec, angles))
-
-    floor = 0.0  # the smallest scale the validated error asks for (angles only)
-    seen: list[tuple[float, float]] = []  # (scale, the device's target error there), to learn how it falls
-    for s in scales.candidates(lspec.scale, angles):
-        if s < floor and s != scales.SCALES[-1]:
-            continue  # the validated device says this scale is too small: not even drawn
-        missed = None  # the smallest target error a candidate at this scale reached
-        for sweep in list(sweeps):
-            learnt = _Learnt(learnt.strain)
-            cur, val, it = cands, validate, None  # the linkage drawn: the synthesis's until compensation moves it
-            widened_at = None  # the smallest gap (µm) when the loop last widened a clearance
-            for attempt in range(MAX_RESIZE + 1):
-                j = cur.drawn(s, sweep, learnt)
-                if not j.passed:
-                    free = j.scale_free()
-                    if free and not learnt:
-                        sweeps.remove(sweep)
-                        why = f"{', '.join(free)} fail at any scale: this hinge variant is dropped"
-                    else:
-                        why = "does not fit at this scale"
-                    record(j, why)
-                    if best is None or best.reached == "hinges" and j.reached != "hinges":
-                        best = j
-                    break
-                if val is None:
-                    j = cur.final(j, lspec.arc_tolerance_um)
-                    record(j, "every check passes: stop" if j.passed else "fails at the spec's arc tolerance")
-                    if j.passed:
-                        return done(j)
-                    break
-                j = _validated(j, val(s, j.hinges))
-                compensated = False
-                if compensation is not None and _compensable(j):
-                    # compliance-compensated synthesis: the device, not its linkage, through the spec's points
-                    it = it or comp_.Broyden.start(compensation.problem)
-                    j, cur, val = _compensate(j, cur, val, it, compensation, learnt, record, spec, material)
-                    compensated = True
-                elif j.passed:
-                    record(j, "every check passes, the drawn device's validation too")
-                # how this round's decision is recorded: the compensation recorded the round already
-                end = then if compensated else functools.partial(record, j)
-                if j.passed:  # the layout that would be written: drawn at the spec's arc tolerance
-                    j = cur.final(j, lspec.arc_tolerance_um)
-                    then("drawn at the spec's arc tolerance: stop" if j.passed else
-                         "the drawing at the spec's arc tolerance fails " + ", ".join(j.failed()))
-                    if j.passed:
-                        return done(j)
-                    break
-                if best is None or best.validation is None or _worse(best, j):
-                    best = j
-                err, budget = _target(j.validation)
-                if err is not None and budget and err > budget:
-                    missed = err if missed is None else min(missed, err)
-                new, what = learn(learnt, j, material)
-                gap = j.validation.min_gap_um
-                if new.gap != learnt.gap and widened_at is not None and gap <= widened_at:
-                    # the last widening left the gap no wider: a wider clearance means a larger, softer arc
-                    # whose joint moves more under the same forces; widening again would chase it
-                    stop = (f"widening the clearance did not open the gap ({widened_at:.2f} → {gap:.2f} µm): "
-                            "the loop moves to the next candidate")
-                    end(stop)
-                    break
-                if new.gap != learnt.gap:
-                    widened_at = gap
-                if new != learnt and attempt < MAX_RESIZE:
-                    stop = f"the drawn device misses its budget; its hinges re-sized from its validation: {what}"
-                    end(stop)
-                    learnt, note = new, what
-                    if it is not None:
-                        it.forget()  # re-sized hinges: another compliance, no secant pair across
-                    continue
-                stop = "the drawn device misses its budget: the loop moves to the next candidate"
-                end(stop)
-                break
-        if not sweeps:
+    runs = [_Run(c, _Candidates(c.prb, spec, material), variants(spec.hinges), rounds) for c in cands]
+    _screen(runs)
+    for s in scales.candidates(spec.layout.scale, angles):
+        for run in runs:
+            if not run.live or (s < run.floor and s != scales.SCALES[-1]):
+                continue
+            run.stopped = _beyond(run, s, spec.design, None if exhaustive else _leader(runs, spec.design))
+            if run.stopped:
+                continue
+            missed = _at_scale(run, s, spec, material)
+            if not run.variants and run.live:
+                run.stopped = "every hinge variant fails a check no scale mends: dropped, never grown"
+            elif angles and missed is not None and run.live:
+                run.seen.append((s, missed))
+                run.floor = needed_scale(run.seen, _target(run.best.validation)[1])
+                run.note = f"scale raised: the validated error {missed:.3g}° asks for ≥ {run.floor:.3g}"
+        if not any(run.live for run in runs):
             break
-        if angles and missed is not None:
-            seen.append((s, missed))
-            floor = needed_scale(seen, _target(best.validation)[1])
-            note = f"scale raised: the validated error {missed:.3g}° asks for ≥ {floor:.3g}"
-    return _failed(prb, spec, material, cands, best, rounds, angles)
+    for run in runs:
+        if run.live:
+            run.stopped = (f"no standard scale up to {scales.SCALES[-1]} passes" if angles and spec.layout.scale == "auto"
+                           else "it does not pass at the scale the spec asks for")
+    return _choose(runs, spec, material, angles, rounds)
 
 
-def _validated(j: _Judged, v) -> _Judged:
-    return dataclasses.replace(j, checks=j.checks + list(v.checks), reached="validated", validation=v,
-                               figures={**j.figures, **validation_figures(v)})
+def _screen(runs: list[_Run]) -> None:
+    """Drop, before any scale, the linkages that fail a check of their own no scale mends: their links cross in the
+    motion, or (when another candidate passes them) the synthesis's own checks (transmission, structural error)."""
+    for run in runs:
+        cross = scales.link_crossing(run.cand.prb)
+        if not cross.passed:
+            run.stopped = f"its linkage fails link-crossing ({cross.detail}): dropped, never drawn"
+    clean = [r for r in runs if not r.stopped and all(c.passed for c in r.cand.checks)]
+    for run in runs:
+        bad = sorted({c.name for c in run.cand.checks if not c.passed})
+        if clean and bad and not run.stopped:
+            run.stopped = f"its linkage fails {', '.join(bad)} (no scale mends a linkage): dropped, never drawn"
+
+
+def _beyond(run: _Run, s: float, dspec, leader: float | None) -> str:
+    """Why candidate `run` is not drawn at scale s, or "": its die would exceed design.max_die_um, or (objective
+    area) could not be smaller than the best found so far (`leader`, mm²)."""
+    x, y = linkage_span_um(run.cand.prb, s)
+    if run.cap is not None and s > run.cap:
+        return f"its die at scale {run.cap:g} already exceeds design.max_die_um; a larger scale only grows it"
+    if dspec.max_die_um is not None and (x > dspec.max_die_um[0] or y > dspec.max_die_um[1]):
+        return (f"at scale {s:g} its joints alone span {x:.0f} × {y:.0f} µm, beyond design.max_die_um "
+                f"{dspec.max_die_um[0]:g} × {dspec.max_die_um[1]:g} µm")
+    if leader is not None and x * y * 1e-6 >= leader:
+        return (f"at scale {s:g} its joints alone span {x:.0f} × {y:.0f} µm ({x * y * 1e-6:.3g} mm²), no smaller than "
+                f"the best die found ({leader:.3g} mm²): it cannot win on area")
+    return ""
+
+
+def _leader(runs: list[_Run], dspec) -> float | None:
+    """The smallest die area (mm²) among the designs that passed so far (objective area only)."""
+    if dspec.objective != "area":
+        return None
+    areas = [objective(r.passed, dspec)[0] for r in runs if r.passed is not None]
+    return min(areas) if areas else None
+
+
+def _at_scale(run: _Run, s: float, spec, material) -> float | None:
+    """One candidate at one drawn scale: each hinge variant in turn; where its drawn device misses its budget,
+    compensated (function generators) and re-sized from its validation (learn) before the next variant.
+    `run.passed` is set by the first design that passes every check. Returns the smallest target error a
+    validated device missed by here (None: none was validated, or one passed)."""
+    lspec, missed = spec.layout, None
+    for variant in list(run.variants):
+        learnt = _Learnt(run.learnt.strain)
+        cur, val, it = run.cands, run.cand.validate, None  # the linkage drawn: the synthesis's until compensation moves it
+        widened_at = None  # the smallest gap (µm) when the loop last widened a clearance
+        for attempt in range(MAX_RESIZE + 1):
+            j = cur.drawn(s, variant, learnt)
+            if not j.passed:
+                free = j.scale_free()
+                if free and not learnt:
+                    run.variants.remove(variant)
+                    why = f"{', '.join(free)} fail at any scale: this hinge variant is dropped"
+                elif "design-max-die" in {c.name for c in j.checks if not c.passed}:
+                    run.cap = s
+                    why = "its die exceeds design.max_die_um: a larger scale only grows it"
+                else:
+                    why = "does not fit at this scale"
+                run.record(j, why)
+                run.keep(j)
+                break
+            if val is None:
+                j = cur.final(j, lspec.arc_tolerance_um)
+                run.record(j, "every check passes: stop" if j.passed else "fails at the spec's arc tolerance")
+                if j.passed:
+                    run.passed = j
+                    return None
+                break
+            j = _validated(j, val(s, j.hinges), spec.design)
+            compensated = False
+            if run.cand.compensation is not None and _compensable(j):
+                # compliance-compensated synthesis: the device, not its linkage, through the spec's points
+                it = it or comp_.Broyden.start(run.cand.compensation.problem)
+                j, cur, val = _compensate(j, cur, val, it, run.cand.compensation, learnt, run.record, spec, material)
+                compensated = True
+            elif j.passed:
+                run.record(j, "every check passes, the drawn device's validation too")
+            # how this round's decision is recorded: the compensation recorded the round already
+            end = run.then if compensated else functools.partial(run.record, j)
+            if j.passed:  # the layout that would be written: drawn at the spec's arc tolerance
+                j = cur.final(j, lspec.arc_tolerance_um)
+                run.then("drawn at the spec's arc tolerance: stop" if j.passed else
+                         "the drawing at the spec's arc tolerance fails " + ", ".join(j.failed()))
+                if j.passed:
+                    run.passed = j
+                    return None
+                break
+            run.keep(j)
+            err, budget = _target(j.validation)
+            if err is not None and budget and err > budget:
+                missed = err if missed is None else min(missed, err)
+            new, what = learn(learnt, j, material)
+            gap = j.validation.min_gap_um
+            if new.gap != learnt.gap and widened_at is not None and gap <= widened_at:
+                # the last widening left the gap no wider: a wider clearance means a larger, softer arc
+                # whose joint moves more under the same forces; widening again would chase it
+                end(f"widening the clearance did not open the gap ({widened_at:.2f} → {gap:.2f} µm): "
+                    "the loop moves to the next candidate")
+                break
+            if new.gap != learnt.gap:
+                widened_at = gap
+            if new != learnt and attempt < MAX_RESIZE:
+                end(f"the drawn device misses its budget; its hinges re-sized from its validation: {what}")
+                learnt, run.note = new, what
+                if it is not None:
+                    it.forget()  # re-sized hinges: another compliance, no secant pair across
+                continue
+            end("the drawn device misses its budget: the loop moves to the next candidate")
+            break
+        run.learnt = learnt
+    return missed
+
+
+OBJECTIVE_UNITS = {"area": "mm²", "torque": "µN·µm", "margin": "1"}
+
+
+def objective(j: _Judged, dspec) -> tuple[float, float | None]:
+    """(cost to minimise, the value design.json reports) of a judged design by design.objective: area, the die's
+    bounding box (mm²); torque, the validated input torque (or force, for force actuation); margin, the smallest
+    margin of the budgets and ceilings it is judged against (1 − value/limit; the larger the better)."""
+    if dspec.objective == "area":
+        die = die_um(j.drawn)
+        a = None if die is None else die[0] * die[1] * 1e-6
+        return (math.inf if a is None else a), a
+    if dspec.objective == "torque":
+        v = j.validation
+        t = None if v is None else (v.input_torque_uNum_max if v.input_torque_uNum_max is not None
+                                    else v.input_force_uN_max)
+        return (math.inf if t is None else float(t)), t
+    m = margin(j, dspec)
+    return (math.inf if m is None else -m), m
+
+
+def margin(j: _Judged, dspec) -> float | None:
+    """The smallest of 1 − value/limit over the validated budgets (validation.budget), the strain limit and the
+    design ceilings set (die, input torque or force)."""
+    v, out = j.validation, []
+    if v is not None:
+        out += [1 - abs(float(getattr(v, k))) / lim for k, lim in (v.budget or {}).items()
+                if isinstance(getattr(v, k, None), (int, float)) and lim]
+        out.append(1 - v.peak_strain_max / v.strain_limit)
+        for key, lim in (("input_torque_uNum_max", dspec.max_input_torque_uNum), ("input_force_uN_max", dspec.max_input_force_uN)):
+            if lim is not None and getattr(v, key, None) is not None:
+                out.append(1 - getattr(v, key) / lim)
+    die = die_um(j.drawn)
+    if dspec.max_die_um is not None and die is not None:
+        out += [1 - die[0] / dspec.max_die_um[0], 1 - die[1] / dspec.max_die_um[1]]
+    return min(out) if out else None
+
+
+def _choose(runs: list[_Run], spec, material, angles: bool, rounds: list[LoopRound]) -> Search:
+    """The best validated design by the objective among the candidates' designs that pass; when none passes, the
+    candidate that got furthest, with a failed check naming what limits it."""
+    dspec, lspec = spec.design, spec.layout
+    passed = [r for r in runs if r.passed is not None]
+    if passed:
+        win = min(passed, key=lambda r: (objective(r.passed, dspec)[0], r.cand.rank))
+        why = _why_chosen(win, passed, dspec)
+        out = _finish(win.passed, rounds, angles, lspec, ok=True, text=_chosen(win.passed, lspec, angles),
+                      extra=[check("design-search", True, why)])
+        value = objective(win.passed, dspec)[1]
+    else:
+        tried = [r for r in runs if r.best is not None] or runs[:1]
+        win = min(tried, key=lambda r: (_progress(r.best), r.cand.rank))
+        why = f"no candidate passes every check; linkage #{win.cand.rank} got furthest"
+        out = _failed(win, spec, material, rounds, angles, len(runs))
+        value = None
+    records = [_record(r, r is win, why, dspec) for r in runs]
+    choice = DesignChoice(objective=dspec.objective, objective_unit=OBJECTIVE_UNITS[dspec.objective],
+                          objective_value=value, die_um=die_um(out.drawn), chosen=win.cand.rank, why=why)
+    return Search(out, runs.index(win), records, choice)
+
+
+def _progress(j: _Judged | None) -> tuple:
+    """How far a failing design got, best first: validated (fewest failed checks, smallest error), drawn, placed."""
+    if j is None:
+        return (3, 0, math.inf)
+    stage = {"validated": 0, "drawn": 1, "hinges": 2}[j.reached]
+    err = _target(j.validation)[0] if j.validation is not None else None
+    return (stage, len(j.failed()), math.inf if err is None else err)
+
+
+def _why_chosen(win: _Run, passed: list[_Run], dspec) -> str:
+    value = objective(win.passed, dspec)[1]
+    what = {"area": "the smallest die", "torque": "the smallest validated input torque",
+            "margin": "the largest budget margin"}[dspec.objective]
+    die = die_um(win.passed.drawn)
+    return (f"linkage #{win.cand.rank} at scale {win.passed.scale:g} (hinge {_label(win.passed.variant)}): "
+            + (f"{what} ({value:.4g} {OBJECTIVE_UNITS[dspec.objective]}" if value is not None else f"{what} (not measured")
+            + f", die {die[0]:.0f} × {die[1]:.0f} µm) of the {len(passed)} candidate(s) that pass every check")
+
+
+def _record(run: _Run, chosen: bool, why: str, dspec) -> CandidateRecord:
+    j = run.passed or run.best
+    keys = ("target_error_deg_max", "target_error_um_max", "input_torque_uNum_max", "input_force_uN_max",
+            "peak_strain_max", "hinge_strain_max")
+    figures = {k: v for k, v in (j.figures.items() if j else ()) if k in keys}
+    if chosen:
+        verdict = "chosen: " + why
+    elif run.passed is not None:
+        verdict = (f"passes every check at scale {j.scale:g}, but its {dspec.objective} "
+                   f"{objective(j, dspec)[1]:.4g} {OBJECTIVE_UNITS[dspec.objective]} is not the best")
+    else:
+        verdict = run.stopped + (f" (its best: scale {j.scale:g}, failing {', '.join(j.failed())})"
+                                 if j is not None and j.failed() else "")
+    return CandidateRecord(rank=run.cand.rank, freedoms=run.cand.freedoms, measures=run.cand.measures,
+                           reached=j.reached if j is not None else "linkage", scale=j.scale if j else None,
+                           sweep_deg=j.sweep if j else None, hinge=_label(j.variant) if j else "",
+                           die_um=die_um(j.drawn) if j else None, figures=figures,
+                           objective_value=objective(j, dspec)[1] if run.passed is not None else None,
+                           passed=run.passed is not None, rounds=run.mine, verdict=verdict)
+
+
+def _validated(j: _Judged, v, dspec) -> _Judged:
+    vc = list(v.checks) + _input_ceilings(v, dspec)
+    return dataclasses.replace(j, checks=j.checks + vc, reached="validated", validation=v,
+                               figures={**j.figures, **validation_figures(v)}, validation_checks=vc)
 
 
 def _compensable(j: _Judged) -> bool:
@@ -341,7 +635,7 @@ def _compensate(j: _Judged, cur: _Candidates, val, it: comp_.Broyden, comp: comp
     re-validate; until the device meets its target, or the residual stops falling. Every validation is
     one round. Returns the best candidate (carrying the run's record), the candidates and validation of its
     linkage (a compensated linkage's candidates carry the record too, for the candidates re-sized from it)."""
-    p, s, sweep = comp.problem, j.scale, j.sweep
+    p, s, sweep, variant = comp.problem, j.scale, j.sweep, j.variant
     x = np.zeros(len(p.free)) if cur.shift is None else cur.shift
     chosen = (j, cur, val)
 
@@ -375,13 +669,13 @@ def _compensate(j: _Judged, cur: _Candidates, val, it: comp_.Broyden, comp: comp
         shifts = np.degrees(p.shifts(x_new))
         what = f"compensation {len(it.history)}: output targets shifted by [{', '.join(f'{v:+.3g}' for v in shifts)}]°"
         nxt = _Candidates(kin.prb, spec, material, linkage=kin, shift=x_new)
-        jj = nxt.drawn(s, sweep, learnt)
+        jj = nxt.drawn(s, variant, learnt)
         if not jj.passed:
             record(jj, "the compensated linkage's device does not fit: compensation stops", what)
             stop = "the compensated linkage's device does not fit"
             break
         vv = comp.validator(kin)
-        jj = _validated(jj, vv(s, jj.hinges))
+        jj = _validated(jj, vv(s, jj.hinges), spec.design)
         r = _point_errors(p, nxt, jj)
         if r is None:
             record(jj, "the compensated device does not reach every precision configuration: compensation stops",
@@ -492,15 +786,27 @@ def _worse(a: _Judged, b: _Judged) -> bool:
 def _chosen(j: _Judged, lspec, angles: bool) -> str:
     if lspec.scale == "auto" and angles:
         return (f"scale {j.scale:g}: the smallest standard scale at which every check passes "
-                f"(hinge sweep {j.sweep:g}°)")
+                f"(hinge {_label(j.variant)})")
     if lspec.scale == "auto":
         return "scale 1: the spec's positions are drawn as given (a task of positions is never rescaled by auto)"
     return f"scale {j.scale:g}, as the spec asks"
 
 
-def _finish(j: _Judged, rounds, angles, lspec, ok: bool, text: str, name: str = "scale") -> Outcome:
-    checks = j.checks + [check(name, ok, text)]
+def _own(j: _Judged) -> comp_.Compensation | None:
+    """The compensation record of the design drawn, and only its own: the run at its scale and hinge sweep that drew
+    its linkage (applied), or that was tried on the synthesis's linkage drawn (not applied); else none."""
     c = j.compensation
+    if c is None or (c.scale, c.sweep_deg) != (j.scale, j.sweep) or c.applied != (j.linkage is not None):
+        return None
+    if c.applied and c.lengths_um != {n: float(l.length_um) for n, l in j.linkage.prb.links.items()}:
+        return None
+    return c
+
+
+def _finish(j: _Judged, rounds, angles, lspec, ok: bool, text: str, name: str = "scale",
+            extra: list[Check] | None = None) -> Outcome:
+    checks = j.checks + [check(name, ok, text)] + list(extra or [])
+    c = _own(j)
     if c is not None:
         checks.append(check("compensation", True,
                             (f"compliance-compensated synthesis: {c.iterations} iterations, the device's error at the "
@@ -512,17 +818,23 @@ def _finish(j: _Judged, rounds, angles, lspec, ok: bool, text: str, name: str = 
                    scales.motion_note(j.scale, angles), j.validation, j.linkage, c)
 
 
-def _failed(prb, spec, material, cands, best: _Judged | None, rounds, angles) -> Outcome:
-    """Nothing passed: the best candidate, and a `scale` check that says what would make it fit."""
-    lspec = spec.layout
-    if best is None:  # every variant failed a scale-free check before any was judged
-        best = cands.cheap(scales.candidates(lspec.scale, angles)[0], _sweeps(spec.hinges)[0])
+def _failed(run: _Run, spec, material, rounds, angles, n: int) -> Outcome:
+    """Nothing passed: the best candidate, and a failed check (`design-loop` once a device was validated, else
+    `scale`) that says what limits it and what would change that."""
+    lspec, prb, cands, best = spec.layout, run.cand.prb, run.cands, run.best
+    extra = [scales.link_crossing(prb)]
+    if best is None:  # every variant failed a scale-free check before any was judged, or the linkage was dropped
+        best = cands.cheap(scales.candidates(lspec.scale, angles)[0], variants(spec.hinges)[0])
     s = best.scale
+    some = f"none of the {n} candidate linkages" if n > 1 else "no candidate"
     if best.validation is not None:
-        text = (f"no candidate's drawn device meets its budget (best: scale {s:g}, hinge sweep {best.sweep:g}°, "
-                f"failing {', '.join(best.failed())}); what limits it: {limit(prb, best, material)}")
+        text = (f"{some}' drawn devices meet the budget (best: linkage #{run.cand.rank}, scale {s:g}, hinge "
+                f"{_label(best.variant)}, failing {', '.join(best.failed())}); what limits it: "
+                f"{limit(prb, best, material)}; what could change it: {advice(spec, best)}")
+    elif not extra[0].passed:
+        text = f"scale cannot help: link-crossing fails at any scale ({run.stopped})"
     elif lspec.scale == "auto" and angles:
-        text = f"no standard scale up to {scales.SCALES[-1]} passes"
+        text = f"no standard scale up to {scales.SCALES[-1]} passes ({run.stopped})"
         free = best.scale_free()
         if free:
             text = f"scale cannot help: {', '.join(free)} fail at any scale"
@@ -535,14 +847,14 @@ def _failed(prb, spec, material, cands, best: _Judged | None, rounds, angles) ->
             cands = _Candidates(best.linkage.prb, spec, material, linkage=best.linkage)
         best = cands.draw(best, lspec.arc_tolerance_um)  # the drawing shows the user what does not fit
     return _finish(best, rounds, angles, lspec, ok=False, text=text,
-                   name="design-loop" if best.validation is not None else "scale")
+                   name="design-loop" if best.validation is not None else "scale", extra=extra)
 
 
 def _remedies(prb, spec, material, cands, s: float, angles: bool, best: _Judged) -> str:
     """What would make the device fit at scale s: each tried, cheapest judgements first."""
     free = best.scale_free()
     out = []
-    larger = next((c for c in scales.SCALES if c > s and any(cands.fits(c, w).passed for w in _sweeps(spec.hinges))),
+    larger = next((c for c in scales.SCALES if c > s and any(cands.fits(c, w).passed for w in variants(spec.hinges))),
                   None)
     if not free and larger is not None:
         f = larger / s
@@ -556,7 +868,7 @@ def _remedies(prb, spec, material, cands, s: float, angles: bool, best: _Judged)
         for frac in (0.8, 0.6, 0.5, 0.4, 0.3):
             shallow = process.model_copy(update={"depth_um": process.depth_um * frac})
             alt = _Candidates(prb, spec, material, process=shallow)
-            if any(alt.fits(s, w).passed for w in _sweeps(spec.hinges)):
+            if any(alt.fits(s, w).passed for w in variants(spec.hinges)):
                 out.append(f"a shallower etch: process.depth_um {shallow.depth_um:g} (trench {shallow.trench_um:g} µm) "
                            "fits")
                 break
@@ -566,7 +878,7 @@ def _remedies(prb, spec, material, cands, s: float, angles: bool, best: _Judged)
     if w is not None and w > process.min_line_um:
         thin = spec.hinges.model_copy(update={"width_um": None})
         alt = _Candidates(prb, spec, material, hspec=thin)
-        ok = any(alt.fits(s, sw).passed for sw in _sweeps(spec.hinges))
+        ok = any(alt.fits(s, sw).passed for sw in variants(spec.hinges))
         out.append(f"a thinner beam: the process's {process.min_line_um:g} µm line (hinges.width_um) "
                    + ("fits" if ok else "does not fit either"))
     else:
@@ -601,7 +913,8 @@ def collinearity_deg(prb: PrbLinkage) -> tuple[float, str]:
 
 def limit(prb: PrbLinkage, j: _Judged, material) -> str:
     """What limits a validated candidate that misses its budget, in words: strain, a closing gap
-    (translational compliance), a dead point, or the hinges' compliance at large."""
+    (translational compliance), a dead point, or the hinges' compliance at large; with the joint that the
+    joint forces pull apart most (how far, its hinge's radius) and the linkage's worst transmission."""
     v, failed = j.validation, {c.name for c in j.checks if not c.passed}
     out = []
     if "validation-converged" in failed:
@@ -622,4 +935,34 @@ def limit(prb: PrbLinkage, j: _Judged, material) -> str:
             out.append("translational compliance: the device departs from its linkage by "
                        f"{getattr(v, 'function_error_deg_max', None) or 0:.3g}° as its hinges translate under the "
                        "joint forces")
+    if v.hinges:
+        hv = max(v.hinges, key=lambda h: h.joint_separation_um_max)
+        h = next((h for h in j.hinges if h.joint == hv.joint), None)
+        radius = f" (its hinge arc R {h.beam.radius_um:.0f} µm, gap {h.gap_um:.1f} µm)" if h is not None else ""
+        a, where = collinearity_deg(prb)
+        out.append(f"joint {hv.joint} drifts most: its pin moves {hv.joint_separation_um_max:.2f} µm off its socket's "
+                   f"centre{radius}; the links at joint {where} come within {a:.1f}° of collinear "
+                   f"(the transmission angle there falls to {a:.1f}°)")
     return "; ".join(out) or ", ".join(j.failed())
+
+
+def advice(spec, j: _Judged) -> str:
+    """What the user could change, for a validated design that misses its budget (each names its spec key)."""
+    out = []
+    fs = getattr(spec.synthesis, "function", None)
+    if fs is not None and not fs.searched:
+        out.append("leave the start angles free (synthesis.function.phi_span_deg/psi_span_deg without the "
+                   "start), so that the search may choose a linkage further from its dead points")
+    if spec.process.min_trench_um is None and spec.process.trench_um > spec.process.min_line_um:
+        out.append(f"a shallower etch or DRIE (process: the trench {spec.process.trench_um:g} µm sets the pins, "
+                   "clearances and so the hinge radius; a smaller arc keeps its centre better)")
+    if spec.design.max_die_um is not None:
+        out.append("a larger design.max_die_um (a larger device has smaller joint forces)")
+    elif spec.layout.scale != "auto":
+        out.append("layout.scale: auto (a larger device has smaller joint forces)")
+    budget = getattr(j.validation, "budget", {}) or {}
+    if budget:
+        out.append("a looser budget (" + ", ".join(f"{k} {v:g}" for k, v in budget.items()) + ")")
+    if "multi-beam" not in substitute.HINGE_TYPES:
+        out.append("hinges that keep their centre better (issue 19's multi-beam hinges are not drawn yet)")
+    return "; ".join(out)

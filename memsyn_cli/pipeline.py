@@ -21,9 +21,16 @@ from memsyn_cli.topology import graph
 
 
 def loop(spec: DesignSpec, kin, material, device=None) -> design_loop.Outcome:
-    """The design loop of synthesis `kin`: with the spec's validation, each drawn device validated by
+    """The design loop of synthesis `kin` alone: with the spec's validation, each drawn device validated by
     `device` (memsyn_cli.validation.validate unless given: a bench counts its calls) against the
     synthesis it is drawn from (the spec's, or a compensated one)."""
+    return design_loop.search([candidate(spec, kin, material, device)], spec, material,
+                              angles=scale.angles_only(kin.method)).outcome
+
+
+def candidate(spec: DesignSpec, kin, material, device=None, rank: int = 1) -> design_loop.Candidate:
+    """Synthesis `kin` as a candidate of the design search: its linkage, the validation of a device drawn from it
+    (or from a compensated synthesis of it) and its own compensator (function generators)."""
     validate = comp = None
     if spec.validation.enabled:  # how the drawn device really moves (memsyn_cli.validation), inside the loop
         if device is None:
@@ -35,28 +42,42 @@ def loop(spec: DesignSpec, kin, material, device=None) -> design_loop.Outcome:
 
         validate = validator(kin)
         comp = compensate.compensator(spec, kin, validator)  # function generators: None for other methods
-    return design_loop.design(kin.prb, spec, material, angles=scale.angles_only(kin.method), validate=validate,
-                              compensation=comp)
+    c = kin.report.get("candidate") or {}
+    return design_loop.Candidate(kin.prb, validate, comp, rank=c.get("rank", rank), freedoms=c.get("freedoms", {}),
+                                 measures=c.get("measures", {}), checks=tuple(kin.checks))
+
+
+def search(spec: DesignSpec, kins: list, material, device=None, exhaustive: bool = False) -> design_loop.Search:
+    """The design search over the best `design.candidates` of the synthesis's ranked linkages."""
+    top = kins[: spec.design.candidates]
+    cands = [candidate(spec, k, material, device, i + 1) for i, k in enumerate(top)]
+    return design_loop.search(cands, spec, material, angles=scale.angles_only(top[0].method), exhaustive=exhaustive)
 
 
 def run(spec: DesignSpec) -> Design:
-    """topology -> kinematics -> the design loop (hinges, drawing, validation); every check collected, none printed."""
+    """topology -> kinematics (the ranked candidate linkages) -> the design search (hinges, drawing, validation of
+    the best few, memsyn_cli.design_loop); every check collected, none printed."""
     topology = graph.build(spec.mechanism)
     checks = graph.checks(topology)
-    kin = kinematics.synthesize(topology, spec.mechanism, spec.synthesis)
+    kins = kinematics.candidates(topology, spec.mechanism, spec.synthesis)
+    kin, found = kins[0], None
+    if kin.prb is not None:
+        material = resolve(spec.material)
+        found = search(spec, kins, material)
+        kin = kins[found.index]
     checks += kin.checks
     design = dict(name=spec.name, spec=spec.model_dump(mode="json"), topology=topology,
                   kinematics={"method": kin.method, **kin.report}, prb=kin.prb)
-    if kin.prb is not None:
-        material = resolve(spec.material)
-        out = loop(spec, kin, material)
+    if found is not None:
+        out = found.outcome
         checks += out.checks
         prb = out.prb or kin.prb  # the linkage drawn: compensated synthesis changes it (design.json `compensation`)
         design.update(scale=out.scale, hinges=out.hinges, design_loop=out.rounds, validation=out.validation,
                       motion_scaled=out.motion_note is not None, scale_note=out.motion_note, prb=prb,
-                      compensation=out.compensation)
+                      compensation=out.compensation, candidates=found.records, design=found.choice)
         if out.drawn is not None and out.passed:  # never draw overlapping shapes, nor a device that misses its budget
             design["layout"] = layout.to_layout(prb.scaled(out.scale), out.drawn, spec.layout)
+            design["design"] = found.choice.model_copy(update={"die_um": die_of(design["layout"])})
             design["layout"] = frame.complete(design["layout"], spec, spec.name)  # etch, die, text, marks
             valid = layout.validity(design["layout"])
             checks.append(valid)
@@ -71,3 +92,11 @@ def run(spec: DesignSpec) -> Design:
 
                     checks += release.written_checks(drc.layers_of_layout(design["layout"]), spec.process)
     return Design(**design, checks=checks)
+
+
+def die_of(lay) -> tuple[float, float] | None:
+    """The bounding box [x, y] (µm) of a layout's device and anchor layers: the silicon the design draws."""
+    boxes = [b for name in ("device", "anchor") if name in lay.layers and (b := lay.layers[name].bounds()) is not None]
+    if not boxes:
+        return None
+    return (max(b[2] for b in boxes) - min(b[0] for b in boxes), max(b[3] for b in boxes) - min(b[1] for b in boxes))

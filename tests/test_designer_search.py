@@ -82,7 +82,7 @@ def test_free_start_angles_pass_and_top_is_the_grid_minimum():
     r = kin(spec)
     assert all(c.passed for c in r.checks), [c for c in r.checks if not c.passed]
     top = r.report["candidates"][0]
-    assert top["rank"] == 1 and top["reason"].startswith("chosen")
+    assert top["rank"] == 1 and top["reason"].startswith("first by its linkage")
     assert r.report["structural_error_deg_max"] == pytest.approx(brute_grid(), rel=1e-6)
     assert top["structural_error_deg_max"] == r.report["structural_error_deg_max"]
     ses = [c["structural_error_deg_max"] for c in r.report["candidates"]]

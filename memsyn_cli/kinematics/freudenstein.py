@@ -203,6 +203,31 @@ def _function_fourbar(mechanism, synthesis, phi, psi, fmap):
 
 def _searched(mechanism, synthesis) -> KinematicsResult:
     """Search the free start angles (kinematics.search), synthesise the best nodes in full, keep the top N."""
+    return _ranked(mechanism, synthesis)[0]
+
+
+def candidates(topology, mechanism, synthesis) -> list[KinematicsResult]:
+    """Every linkage the spec's free start angles allow, best first (memsyn_cli.kinematics.candidates):
+    the search's ranked linkages (exact Freudenstein at each start-angle node, both assembly branches,
+    links turned by 180° where Freudenstein gives a negative length), each a complete synthesis whose
+    report carries `candidate` {rank, freedoms, measures}. Fixed angles or pairs: the one synthesis."""
+    if synthesis.function is None or not synthesis.function.searched or topology.kind != "fourbar":
+        return [synthesize(topology, mechanism, synthesis)]
+    return _ranked(mechanism, synthesis)
+
+
+def _measures(res: KinematicsResult) -> dict:
+    """The cheap linkage measures a candidate is ranked by (and the search shows)."""
+    r, links = res.report, [l.length_um for l in res.prb.links.values()]
+    an = r["fourbars"][0]["analysis"]
+    out = {"transmission_min_deg": an["transmission_min_deg"], "structural_error_deg_max": r.get("structural_error_deg_max"),
+           "link_ratio": max(links) / min(links), "longest_link_um": max(links)}
+    return {k: float(v) for k, v in out.items() if isinstance(v, (int, float))}
+
+
+def _ranked(mechanism, synthesis) -> list[KinematicsResult]:
+    """The searched start angles' linkages, ranked best first (kinematics.search.rank), each a KinematicsResult
+    whose report has the search's record (`candidates`, `search`) and its own `candidate` entry."""
     from memsyn_cli.kinematics import search
 
     fs, opt = synthesis.function, synthesis.search
@@ -244,27 +269,35 @@ def _searched(mechanism, synthesis) -> KinematicsResult:
                 "failed": [c.name for c in res.checks if not c.passed]}
         results.append((cand, res))
     ranked = search.rank([c for c, _ in results])
-    best = next(res for c, res in results if c is ranked[0])
-    if best is None:
+    of = {id(c): res for c, res in results}
+    if of[id(ranked[0])] is None:
         raise InputError(f"no start angles in {where} give a linkage memsyn can build: "
                          + ranked[0].get("refused", "") + "; widen the intervals or change the spans",
                          "synthesis.function")
     keep = [{k: v for k, v in c.items() if k != "failed"} | {"failed_checks": c["failed"]} for c in ranked[: opt.keep]]
-    report = dict(best.report)
-    report["candidates"] = keep
-    report["search"] = {"phi_start_deg": _interval(fs.phi_start_deg, fs.phi_range_deg),
-                        "psi_start_deg": _interval(fs.psi_start_deg, fs.psi_range_deg),
-                        "grid": opt.grid, "nodes": int(len(scr.valid)), "linkages_valid": n_valid,
-                        "nodes_passing_screen": int(np.sum(scr.failed(synthesis.min_transmission_deg,
-                                                                      synthesis.max_structural_error_deg) == 0)),
-                        "synthesised": len(results), "grashof": opt.grashof,
-                        "ranking": "defect-free first; then fewer failed checks; then smaller structural error "
-                                   "(the validated device's error decides first once validation ranks candidates)"}
-    checks = list(best.checks) + [check("start-angle-search", True,
-                                        f"{n_valid} distinct defect-free linkages from {len(scr.valid)} start-angle nodes; "
-                                        f"chosen φ₀ = {keep[0]['phi_start_deg']:.4g}°, ψ₀ = "
-                                        f"{keep[0]['psi_start_deg']:.4g}° ({keep[0]['reason']})")]
-    return KinematicsResult(method="freudenstein", prb=best.prb, report=report, checks=checks)
+    record = {"phi_start_deg": _interval(fs.phi_start_deg, fs.phi_range_deg),
+              "psi_start_deg": _interval(fs.psi_start_deg, fs.psi_range_deg),
+              "grid": opt.grid, "nodes": int(len(scr.valid)), "linkages_valid": n_valid,
+              "nodes_passing_screen": int(np.sum(scr.failed(synthesis.min_transmission_deg,
+                                                            synthesis.max_structural_error_deg) == 0)),
+              "synthesised": len(results), "grashof": opt.grashof,
+              "ranking": "defect-free first; then fewer failed checks; then smaller structural error "
+                         "(the design search then draws and validates the best few: design.json candidates[])"}
+    out = []
+    for c in ranked[: opt.keep]:
+        res = of[id(c)]
+        if res is None:
+            continue
+        freedoms = {"phi_start_deg": c["phi_start_deg"], "psi_start_deg": c["psi_start_deg"], "branch": c["branch"],
+                    "flipped": ", ".join(n for n, f in c["flipped"].items() if f) or "none"}
+        report = dict(res.report, candidates=keep, search=record,
+                      candidate={"rank": len(out) + 1, "freedoms": freedoms, "measures": _measures(res)})
+        checks = list(res.checks) + [check("start-angle-search", True,
+                                           f"{n_valid} distinct defect-free linkages from {len(scr.valid)} start-angle "
+                                           f"nodes; this one φ₀ = {c['phi_start_deg']:.4g}°, ψ₀ = "
+                                           f"{c['psi_start_deg']:.4g}° (linkage rank {len(out) + 1}: {c['reason']})")]
+        out.append(KinematicsResult(method="freudenstein", prb=res.prb, report=report, checks=checks))
+    return out
 
 
 def _interval(start, rng) -> list | float:

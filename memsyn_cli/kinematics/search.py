@@ -179,8 +179,9 @@ def rank(candidates: list[dict], device_error: Callable[[dict], float | None] | 
     for i, c in enumerate(out):
         c["rank"] = i + 1
         if i == 0:
-            c["reason"] = "chosen: " + ("every check passes" if not c["failed"] else
-                                        "the fewest failed checks (" + ", ".join(c["failed"]) + ")")
+            # the linkage's rank only: which candidate is chosen is the design search's (design.json candidates[])
+            c["reason"] = "first by its linkage: " + ("every check of the linkage passes" if not c["failed"] else
+                                                      "the fewest failed checks (" + ", ".join(c["failed"]) + ")")
         elif len(c["failed"]) > len(out[0]["failed"]):
             c["reason"] = "fails " + ", ".join(c["failed"])
         else:
