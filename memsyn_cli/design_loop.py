@@ -386,6 +386,8 @@ def search(cands: list[Candidate], spec, material, *, angles: bool, exhaustive: 
             if run.stopped:
                 continue
             missed = _at_scale(run, s, spec, material)
+            if run.passed is not None and angles:
+                _refine(run, spec, material)
             if not run.variants and run.live:
                 run.stopped = "every hinge variant fails a check no scale mends: dropped, never grown"
             elif angles and missed is not None and run.live:
@@ -399,6 +401,25 @@ def search(cands: list[Candidate], spec, material, *, angles: bool, exhaustive: 
             run.stopped = (f"no standard scale up to {scales.SCALES[-1]} passes" if angles and spec.layout.scale == "auto"
                            else "it does not pass at the scale the spec asks for")
     return _choose(runs, spec, material, angles, rounds)
+
+
+def _refine(run: _Run, spec, material) -> None:
+    """A candidate that passed at a scale the validated error jumped to: the standard scales it skipped between
+    its last validated miss and that scale, bisected (the error falls with the scale), so that its design is at
+    the smallest scale that passes, not at the jump's conservative estimate."""
+    below = [s for s, _ in run.seen]
+    if not below:
+        return
+    between = [s for s in scales.SCALES if max(below) < s < run.passed.scale]
+    while between:
+        m = between[len(between) // 2]
+        won, run.passed = run.passed, None
+        run.note = f"scale refined: between the validated miss at {max(below):g} and the pass at {won.scale:g}"
+        _at_scale(run, m, spec, material)
+        if run.passed is not None:
+            between = [s for s in between if s < m]
+        else:
+            run.passed, between = won, [s for s in between if s > m]
 
 
 def _screen(runs: list[_Run]) -> None:

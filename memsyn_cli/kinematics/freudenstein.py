@@ -210,24 +210,27 @@ def candidates(topology, mechanism, synthesis) -> list[KinematicsResult]:
     """Every linkage the spec's free start angles allow, best first (memsyn_cli.kinematics.candidates):
     the search's ranked linkages (exact Freudenstein at each start-angle node, both assembly branches,
     links turned by 180° where Freudenstein gives a negative length), each a complete synthesis whose
-    report carries `candidate` {rank, freedoms, measures}. Fixed angles or pairs: the one synthesis."""
+    report carries `candidate` {rank, freedoms, measures}. Ranked for the device: those that pass every check
+    of the linkage first, then the compactest (the joints' span over the motion: the die at a given scale);
+    the synthesis alone (`synthesize`) ranks by structural error. Fixed angles or pairs: the one synthesis."""
     if synthesis.function is None or not synthesis.function.searched or topology.kind != "fourbar":
         return [synthesize(topology, mechanism, synthesis)]
-    return _ranked(mechanism, synthesis)
+    return _ranked(mechanism, synthesis, by="compactness")
 
 
-def _measures(res: KinematicsResult) -> dict:
+def _measures(res: KinematicsResult, span: dict) -> dict:
     """The cheap linkage measures a candidate is ranked by (and the search shows)."""
     r, links = res.report, [l.length_um for l in res.prb.links.values()]
     an = r["fourbars"][0]["analysis"]
     out = {"transmission_min_deg": an["transmission_min_deg"], "structural_error_deg_max": r.get("structural_error_deg_max"),
-           "link_ratio": max(links) / min(links), "longest_link_um": max(links)}
+           "link_ratio": max(links) / min(links), "longest_link_um": max(links), **span}
     return {k: float(v) for k, v in out.items() if isinstance(v, (int, float))}
 
 
-def _ranked(mechanism, synthesis) -> list[KinematicsResult]:
-    """The searched start angles' linkages, ranked best first (kinematics.search.rank), each a KinematicsResult
-    whose report has the search's record (`candidates`, `search`) and its own `candidate` entry."""
+def _ranked(mechanism, synthesis, by: str = "structural-error") -> list[KinematicsResult]:
+    """The searched start angles' linkages, ranked best first (kinematics.search.rank) by `by` (structural-error
+    or compactness) after their failed checks, each a KinematicsResult whose report has the search's record
+    (`candidates`, `search`) and its own `candidate` entry."""
     from memsyn_cli.kinematics import search
 
     fs, opt = synthesis.function, synthesis.search
@@ -240,7 +243,7 @@ def _ranked(mechanism, synthesis) -> list[KinematicsResult]:
                  else np.array([getattr(unit, f"{a}s")])) for a in ("phi", "psi")}
     scr = search.screen(t, s_, unit.phif - unit.phis, unit.psif - unit.psis, nodes["phi"], nodes["psi"], d,
                         unit.output_fraction, opt.grashof, opt.max_link_ratio)
-    order = scr.order(synthesis.min_transmission_deg, synthesis.max_structural_error_deg)
+    order = scr.order(synthesis.min_transmission_deg, synthesis.max_structural_error_deg, by)
     n_valid = len(order)
     where = (f"φ₀ {_interval(fs.phi_start_deg, fs.phi_range_deg)}, ψ₀ {_interval(fs.psi_start_deg, fs.psi_range_deg)}")
     if n_valid == 0:
@@ -249,8 +252,10 @@ def _ranked(mechanism, synthesis) -> list[KinematicsResult]:
                          f"{opt.max_link_ratio:g}:1; widen the start-angle "
                          "intervals, change the spans (phi_span_deg, psi_span_deg) or the frame (ground_um)",
                          "synthesis.function")
-    results = []
-    for k in order[: min(n_valid, 3 * opt.keep)]:
+    results, crossing = [], 0
+    for k in order[: 10 * opt.keep if by == "compactness" else 3 * opt.keep]:
+        if len(results) - crossing >= 3 * opt.keep:
+            break
         fmap = FunctionMap(fs, float(scr.phi0[k]), float(scr.psi0[k]))
         phi, psi = fmap.pairs()
         try:
@@ -259,16 +264,23 @@ def _ranked(mechanism, synthesis) -> list[KinematicsResult]:
             results.append(({"phi_start_deg": math.degrees(scr.phi0[k]), "psi_start_deg": math.degrees(scr.psi0[k]),
                              "failed": ["synthesis"], "refused": exc.message}, None))
             continue
+        if by == "compactness":  # for the device: links whose centre lines cross collide at any drawn scale
+            from memsyn_cli.scale import link_crossing
+
+            cross = link_crossing(res.prb)
+            crossing += not cross.passed
+            res = res.model_copy(update={"checks": [*res.checks, cross]})
         r = res.report
         cand = {"phi_start_deg": round(math.degrees(fmap.phis), 9), "psi_start_deg": round(math.degrees(fmap.psis), 9),
                 "lengths_um": {n: res.prb.links[n].length_um for n in ("ground", "input", "coupler", "output")},
                 "flipped": r["flipped"], "branch": r["branch"],
                 "grashof_class": r["fourbars"][0]["analysis"]["grashof_class"],
                 "transmission_min_deg": r["fourbars"][0]["analysis"]["transmission_min_deg"],
-                "structural_error_deg_max": r.get("structural_error_deg_max"),
+                "structural_error_deg_max": r.get("structural_error_deg_max"), "span_um2": float(scr.span_um2[k]),
+                "compactness": float(scr.compactness[k]),
                 "failed": [c.name for c in res.checks if not c.passed]}
         results.append((cand, res))
-    ranked = search.rank([c for c, _ in results])
+    ranked = search.rank([c for c, _ in results], by="structural_error_deg_max" if by == "structural-error" else "compactness")
     of = {id(c): res for c, res in results}
     if of[id(ranked[0])] is None:
         raise InputError(f"no start angles in {where} give a linkage memsyn can build: "
@@ -281,8 +293,11 @@ def _ranked(mechanism, synthesis) -> list[KinematicsResult]:
               "nodes_passing_screen": int(np.sum(scr.failed(synthesis.min_transmission_deg,
                                                             synthesis.max_structural_error_deg) == 0)),
               "synthesised": len(results), "grashof": opt.grashof,
-              "ranking": "defect-free first; then fewer failed checks; then smaller structural error "
-                         "(the design search then draws and validates the best few: design.json candidates[])"}
+              "ranking": "defect-free first; then fewer failed checks; then " + (
+                  "smaller structural error" if by == "structural-error" else
+                  "the smallest die it asks for (compactness: the joints' span over the range / (shortest link · "
+                  "sin μ_min)²)")
+              + " (the design search draws and validates the best few: design.json candidates[])"}
     out = []
     for c in ranked[: opt.keep]:
         res = of[id(c)]
@@ -291,7 +306,7 @@ def _ranked(mechanism, synthesis) -> list[KinematicsResult]:
         freedoms = {"phi_start_deg": c["phi_start_deg"], "psi_start_deg": c["psi_start_deg"], "branch": c["branch"],
                     "flipped": ", ".join(n for n, f in c["flipped"].items() if f) or "none"}
         report = dict(res.report, candidates=keep, search=record,
-                      candidate={"rank": len(out) + 1, "freedoms": freedoms, "measures": _measures(res)})
+                      candidate={"rank": len(out) + 1, "freedoms": freedoms, "measures": _measures(res, {k: c[k] for k in ("span_um2", "compactness")})})
         checks = list(res.checks) + [check("start-angle-search", True,
                                            f"{n_valid} distinct defect-free linkages from {len(scr.valid)} start-angle "
                                            f"nodes; this one φ₀ = {c['phi_start_deg']:.4g}°, ψ₀ = "

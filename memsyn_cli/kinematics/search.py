@@ -62,17 +62,25 @@ class Screen:
     grashof_ok: np.ndarray
     transmission_min_deg: np.ndarray
     structural_error_deg: np.ndarray
+    span_um2: np.ndarray  # area of the joints' bounding box over the range
+    # the die it asks for, in units of its scale: the span over the shortest link squared, over sin² of the
+    # smallest transmission. The joint forces go as the input's couple over the shortest lever and as
+    # 1/sin μ, the hinges' translation with them; the scale that keeps the error in budget grows as
+    # 1/(shortest link · sin μ), the die as span × that scale²
+    compactness: np.ndarray
 
     def failed(self, min_mu: float, max_se: float) -> np.ndarray:
         """Number of failed judgements per node (a defective node fails all four)."""
         bad = (~self.grashof_ok).astype(int) + (self.transmission_min_deg < min_mu) + (self.structural_error_deg > max_se)
         return np.where(self.valid, bad, 4)
 
-    def order(self, min_mu: float, max_se: float) -> np.ndarray:
-        """Valid node indices, best first, one per distinct linkage.
+    def order(self, min_mu: float, max_se: float, by: str = "structural-error") -> np.ndarray:
+        """Valid node indices, best first (fewest failed judgements, then the smallest structural error, or with
+        by="compactness" the smallest span), one per distinct linkage.
 
         (φ₀ + 180°, link flipped) is the node (φ₀) drawn the same: the one without a flip is kept."""
-        se = np.round(np.where(self.valid, self.structural_error_deg, np.inf), 9)
+        m = self.structural_error_deg if by == "structural-error" else self.compactness
+        se = np.round(np.where(self.valid, m, np.inf), 9)
         idx = np.lexsort((self.flip.sum(1), se, self.failed(min_mu, max_se), ~self.valid))
         link = np.degrees(np.stack([self.phi0 + np.pi * self.flip[:, 0], self.psi0 + np.pi * self.flip[:, 1]], -1))
         key = np.round(np.remainder(link, 360.0), 6) % 360.0
@@ -151,6 +159,8 @@ def screen(t: np.ndarray, s: np.ndarray, span_phi: float, span_psi: float, phi0s
         cosmu = np.clip((b[:, None] ** 2 + C_[:, None] ** 2 - r2) / (2 * b[:, None] * C_[:, None]), -1, 1)
         mu = np.degrees(np.arccos(cosmu))
         tmin = np.min(np.minimum(mu, 180 - mu), axis=1)
+        xs, ys = np.concatenate([Lx, Ex, np.zeros_like(Lx[:, :1]), np.full_like(Lx[:, :1], d)], 1), np.c_[Ly, Ey, 0 * Ly[:, :1]]
+        span = np.ptp(xs, axis=1) * np.ptp(ys, axis=1)
     with np.errstate(invalid="ignore"):
         ls = np.stack([A_, b, C_, np.full_like(A_, d)], -1)
         proportioned = np.max(ls, -1) <= max_ratio * np.min(ls, -1)
@@ -159,11 +169,15 @@ def screen(t: np.ndarray, s: np.ndarray, span_phi: float, span_psi: float, phi0s
                                     grashof), False)
     return Screen(phi0=P0, psi0=S0, K=K, lengths=np.stack([A_, b, C_], -1), flip=np.stack([fin, fout], -1),
                   sigma=sigma, valid=valid, grashof_ok=g, transmission_min_deg=np.where(valid, tmin, np.nan),
-                  structural_error_deg=np.where(valid, se, np.nan))
+                  structural_error_deg=np.where(valid, se, np.nan), span_um2=np.where(valid, span, np.nan),
+                  compactness=np.where(valid, span / (np.min(ls, -1) * np.sin(np.radians(np.maximum(tmin, 1e-3)))) ** 2,
+                                       np.nan))
 
 
-def rank(candidates: list[dict], device_error: Callable[[dict], float | None] | None = None) -> list[dict]:
-    """Order full candidates best first: passing first, fewer failed checks, smaller structural error.
+def rank(candidates: list[dict], device_error: Callable[[dict], float | None] | None = None,
+         by: str = "structural_error_deg_max") -> list[dict]:
+    """Order full candidates best first: passing first, fewer failed checks, smaller structural error (or the
+    smaller of another measure `by`, e.g. "compactness": the die its device asks for, smallest first).
 
     device_error: the validation hook — a callable giving the validated device's output error of a
     candidate (memsyn_cli.validation when it is present); when given, it decides among candidates
@@ -172,8 +186,7 @@ def rank(candidates: list[dict], device_error: Callable[[dict], float | None] | 
     def key(c):
         dev = device_error(c) if device_error is not None else None
         c["device_error"] = dev
-        return (len(c["failed"]), math.inf if dev is None else dev,
-                math.inf if c.get("structural_error_deg_max") is None else c["structural_error_deg_max"])
+        return (len(c["failed"]), math.inf if dev is None else dev, math.inf if c.get(by) is None else c[by])
 
     out = sorted(candidates, key=key)
     for i, c in enumerate(out):
@@ -184,6 +197,8 @@ def rank(candidates: list[dict], device_error: Callable[[dict], float | None] | 
                                                       "the fewest failed checks (" + ", ".join(c["failed"]) + ")")
         elif len(c["failed"]) > len(out[0]["failed"]):
             c["reason"] = "fails " + ", ".join(c["failed"])
+        elif by == "compactness":
+            c["reason"] = f"less compact: {c[by]:.3g} against #1's {out[0][by]:.3g} (span / (shortest link · sin μ)²)"
         else:
             se, se0 = c.get("structural_error_deg_max"), out[0].get("structural_error_deg_max")
             c["reason"] = (f"larger structural error {se:.4g}° than #1's {se0:.4g}°" if se is not None and se0 is not None
