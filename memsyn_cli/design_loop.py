@@ -322,6 +322,7 @@ class _Run:
     seen: list = field(default_factory=list)  # (scale, its target error there), to learn how the error falls
     cap: float | None = None  # a scale at which its die already exceeds design.max_die_um
     stopped: str = ""  # why the search stopped judging it ("": still judged)
+    screened: bool = False  # dropped by the screen of its linkage, before any scale
     prev: tuple | None = None
     note: str = ""  # what the last decision changed besides scale and hinge variant
     mine: list[int] = field(default_factory=list)  # its round numbers
@@ -366,7 +367,8 @@ def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate 
     return search([Candidate(prb, validate, compensation)], spec, material, angles=angles).outcome
 
 
-def search(cands: list[Candidate], spec, material, *, angles: bool, exhaustive: bool = False) -> Search:
+def search(cands: list[Candidate], spec, material, *, angles: bool, exhaustive: bool = False,
+           n: int | None = None) -> Search:
     """The design search: the candidate linkages (best first by their linkage measures) drawn and validated, each
     at the smallest scale first, every candidate and hinge variant judged at a scale before the scale is raised
     (angles only; `_at_scale` is one candidate's loop at one scale). A candidate that fails a check no scale mends
@@ -374,10 +376,14 @@ def search(cands: list[Candidate], spec, material, *, angles: bool, exhaustive: 
     design.max_die_um. Each candidate's design is its first that passes; the chosen one is the best of those by
     design.objective. For `area`, a candidate whose linkage alone (its joints' span) would be larger at the next
     scale than the best die found is not drawn there (it cannot win: the die grows with the scale);
-    `exhaustive=True` judges every candidate to its own first pass instead (the tests' reference)."""
+    `exhaustive=True` judges every candidate to its own first pass instead (the tests' reference). `n`: how many
+    candidates that pass the screen are drawn (the first n; those screened out before them are recorded)."""
     rounds: list[LoopRound] = []
     runs = [_Run(c, _Candidates(c.prb, spec, material), variants(spec.hinges), rounds) for c in cands]
     _screen(runs)
+    if n is not None:
+        live = [k for k, r in enumerate(runs) if not r.screened]
+        runs = runs[: live[n - 1] + 1] if len(live) > n else runs
     for s in scales.candidates(spec.layout.scale, angles):
         for run in runs:
             if not run.live or (s < run.floor and s != scales.SCALES[-1]):
@@ -428,12 +434,13 @@ def _screen(runs: list[_Run]) -> None:
     for run in runs:
         cross = scales.link_crossing(run.cand.prb)
         if not cross.passed:
-            run.stopped = f"its linkage fails link-crossing ({cross.detail}): dropped, never drawn"
+            run.stopped, run.screened = f"its linkage fails link-crossing ({cross.detail}): dropped, never drawn", True
     clean = [r for r in runs if not r.stopped and all(c.passed for c in r.cand.checks)]
     for run in runs:
         bad = sorted({c.name for c in run.cand.checks if not c.passed})
         if clean and bad and not run.stopped:
             run.stopped = f"its linkage fails {', '.join(bad)} (no scale mends a linkage): dropped, never drawn"
+            run.screened = True
 
 
 def _beyond(run: _Run, s: float, dspec, leader: float | None) -> str:
@@ -585,9 +592,9 @@ def _choose(runs: list[_Run], spec, material, angles: bool, rounds: list[LoopRou
                       extra=[check("design-search", True, why)])
         value = objective(win.passed, dspec)[1]
     else:
-        tried = [r for r in runs if r.best is not None] or runs[:1]
+        tried = [r for r in runs if r.best is not None] or [r for r in runs if not r.screened] or runs[:1]
         win = min(tried, key=lambda r: (_progress(r.best), r.cand.rank))
-        why = f"no candidate passes every check; linkage #{win.cand.rank} got furthest"
+        why = f"no candidate passes every check; linkage #{win.cand.rank} got furthest: {win.stopped}"
         out = _failed(win, spec, material, rounds, angles, len(runs))
         value = None
     records = [_record(r, r is win, why, dspec) for r in runs]
@@ -854,6 +861,9 @@ def _failed(run: _Run, spec, material, rounds, angles, n: int) -> Outcome:
                 f"{limit(prb, best, material)}; what could change it: {advice(spec, best)}")
     elif not extra[0].passed:
         text = f"scale cannot help: link-crossing fails at any scale ({run.stopped})"
+    elif "design.max_die_um" in run.stopped:
+        text = (f"the die ceiling limits it: {run.stopped}; a larger design.max_die_um, or a smaller frame "
+                "(mechanism), would let it be drawn")
     elif lspec.scale == "auto" and angles:
         text = f"no standard scale up to {scales.SCALES[-1]} passes ({run.stopped})"
         free = best.scale_free()

@@ -48,10 +48,11 @@ def candidate(spec: DesignSpec, kin, material, device=None, rank: int = 1) -> de
 
 
 def search(spec: DesignSpec, kins: list, material, device=None, exhaustive: bool = False) -> design_loop.Search:
-    """The design search over the best `design.candidates` of the synthesis's ranked linkages."""
-    top = kins[: spec.design.candidates]
-    cands = [candidate(spec, k, material, device, i + 1) for i, k in enumerate(top)]
-    return design_loop.search(cands, spec, material, angles=scale.angles_only(top[0].method), exhaustive=exhaustive)
+    """The design search over the synthesis's ranked linkages: the best `design.candidates` of those its screen
+    keeps (a linkage whose links cross is dropped before it is drawn) are drawn and validated."""
+    cands = [candidate(spec, k, material, device, i + 1) for i, k in enumerate(kins)]
+    return design_loop.search(cands, spec, material, angles=scale.angles_only(kins[0].method), exhaustive=exhaustive,
+                              n=spec.design.candidates)
 
 
 def run(spec: DesignSpec) -> Design:

@@ -264,12 +264,10 @@ def _ranked(mechanism, synthesis, by: str = "structural-error") -> list[Kinemati
             results.append(({"phi_start_deg": math.degrees(scr.phi0[k]), "psi_start_deg": math.degrees(scr.psi0[k]),
                              "failed": ["synthesis"], "refused": exc.message}, None))
             continue
-        if by == "compactness":  # for the device: links whose centre lines cross collide at any drawn scale
-            from memsyn_cli.scale import link_crossing
+        if by == "compactness":  # the design search drops links whose centre lines cross (they collide at any
+            from memsyn_cli.scale import link_crossing  # drawn scale): more are synthesised to make up for them
 
-            cross = link_crossing(res.prb)
-            crossing += not cross.passed
-            res = res.model_copy(update={"checks": [*res.checks, cross]})
+            crossing += not link_crossing(res.prb).passed
         r = res.report
         cand = {"phi_start_deg": round(math.degrees(fmap.phis), 9), "psi_start_deg": round(math.degrees(fmap.psis), 9),
                 "lengths_um": {n: res.prb.links[n].length_um for n in ("ground", "input", "coupler", "output")},
@@ -299,7 +297,7 @@ def _ranked(mechanism, synthesis, by: str = "structural-error") -> list[Kinemati
                   "sin μ_min)²)")
               + " (the design search draws and validates the best few: design.json candidates[])"}
     out = []
-    for c in ranked[: opt.keep]:
+    for c in ranked if by == "compactness" else ranked[: opt.keep]:
         res = of[id(c)]
         if res is None:
             continue

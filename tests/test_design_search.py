@@ -1,0 +1,169 @@
+"""The design search (issue 18): the ranked candidate linkages drawn and validated, the best chosen by the
+objective, scale the last lever (memsyn_cli.design_loop.search, pipeline.run).
+
+Independent values: the links' crossing from shapely's own segment intersection; the die from shapely over the
+written layout's polygons; the search's winner against every candidate run through the loop on its own (the
+single-candidate loop, pipeline.loop), ranked here by the objective."""
+
+from __future__ import annotations
+
+import copy
+
+import pytest
+import shapely
+from shapely.geometry import LineString, Polygon
+
+from memsyn_cli import kinematics, pipeline
+from memsyn_cli.mechanics.materials import resolve
+from memsyn_cli.spec.design import DesignSpec
+from memsyn_cli.topology import graph
+
+# y = x² on 60° swings with free start angles (the example of docs/api.md): its compactest linkages have an
+# input and an output link that cross each other, so the first-ranked candidates cross
+SQUARE = {"name": "square", "mechanism": {"kind": "fourbar", "ground_um": 1000},
+          "synthesis": {"method": "freudenstein",
+                        "function": {"expr": "x**2", "x_range": [0, 1], "phi_span_deg": 60, "psi_span_deg": 60},
+                        "search": {"grid": 24, "keep": 3}},
+          "process": {"etch": "drie", "depth_um": 50}, "layout": {"scale": "auto"}, "validation": {"enabled": False}}
+
+
+def _spec(base=SQUARE, **over) -> DesignSpec:
+    d = copy.deepcopy(base)
+    for key, value in over.items():
+        *path, last = key.split(".")
+        node = d
+        for k in path:
+            node = node.setdefault(k, {})
+        node[last] = value
+    return DesignSpec.model_validate(d)
+
+
+def _kins(spec):
+    return kinematics.candidates(graph.build(spec.mechanism), spec.mechanism, spec.synthesis)
+
+
+def _crosses(prb) -> bool:
+    """Whether two links sharing no joint cross, by shapely, at any configuration or sample of the motion."""
+    bars = {n: l.joints for n, l in prb.links.items() if not l.virtual and len(l.joints) == 2}
+    for conf in prb.configurations + prb.motion:
+        seg = {n: LineString([conf[a], conf[b]]) for n, (a, b) in bars.items()}
+        for a in bars:
+            for b in bars:
+                if a < b and not set(bars[a]) & set(bars[b]):
+                    x = seg[a].intersection(seg[b])
+                    if not x.is_empty and not any(x.distance(shapely.Point(conf[j])) < 1e-9 for j in bars[a]):
+                        return True
+    return False
+
+
+def _layout_die(design) -> tuple[float, float]:
+    polys = [Polygon(p.exterior, p.holes) for name in ("device", "anchor") for p in design.layout.layers[name].polygons]
+    x0, y0, x1, y1 = shapely.union_all(polys).bounds
+    return x1 - x0, y1 - y0
+
+
+@pytest.fixture(scope="module")
+def square():
+    return pipeline.run(_spec())
+
+
+def test_a_crossing_first_candidate_is_dropped_without_a_round(square):
+    """The first-ranked linkage crosses (shapely): no round of design_loop[] judges it, at any scale; a later one
+    passes, and candidates[] says why the first lost."""
+    kins = _kins(_spec())
+    assert _crosses(kins[0].prb) and not _crosses(square.prb)
+    assert square.passed
+    first = square.candidates[0]
+    assert first.rank == 1 and not first.passed and first.reached == "linkage" and "link-crossing" in first.verdict
+    assert not [r for r in square.design_loop if r.candidate == 1]
+    chosen = [c for c in square.candidates if c.verdict.startswith("chosen")]
+    assert len(chosen) == 1 and chosen[0].rank == square.design.chosen > 1 and chosen[0].passed
+    for c in square.candidates:  # every crossing candidate is dropped before it is drawn, and only those
+        assert (c.reached == "linkage" and "link-crossing" in c.verdict) == _crosses(kins[c.rank - 1].prb)
+
+
+def test_die_is_the_written_layouts_bounding_box(square):
+    x, y = _layout_die(square)
+    assert square.design.die_um == pytest.approx((x, y), abs=1e-6)
+    assert square.design.objective == "area" and square.design.objective_value == pytest.approx(
+        [c for c in square.candidates if c.rank == square.design.chosen][0].objective_value, rel=1e-6)
+
+
+def _exhaustive(spec, objective):
+    """Every candidate the search judged, run through the loop alone to its own first pass; the best by the
+    objective (area: the drawn bodies' bounding box by shapely; torque: the validated input torque)."""
+    material = resolve(spec.material)
+    found = pipeline.search(spec, _kins(spec), material)
+    judged = {c.rank for c in found.records if c.reached != "linkage"}
+    kins = _kins(spec)
+    best = None
+    for rank in sorted(judged):
+        out = pipeline.loop(spec, kins[rank - 1], material)
+        if not out.passed:
+            continue
+        if objective == "area":
+            x0, y0, x1, y1 = shapely.union_all([*out.drawn.bodies.values(), *out.drawn.beams.values()]).bounds
+            value = (x1 - x0) * (y1 - y0)
+        else:
+            value = out.validation.input_torque_uNum_max
+        if best is None or value < best[1]:
+            best = (rank, value)
+    return found, best
+
+
+@pytest.mark.parametrize("base, over", [
+    (SQUARE, {}),  # drawing only: every candidate that fits at its smallest scale
+    (SQUARE, {"synthesis.function.expr": "x**1.5", "synthesis.function.psi_span_deg": 50}),
+])
+def test_the_search_chooses_what_an_exhaustive_run_chooses(base, over):
+    spec = _spec(base, **over, **{"design.candidates": 3})
+    found, best = _exhaustive(spec, "area")
+    assert best is not None
+    assert found.choice.chosen == best[0]
+    assert found.choice.objective_value == pytest.approx(best[1] * 1e-6, rel=1e-3)
+
+
+def test_a_die_ceiling_too_small_fails_naming_it():
+    d = pipeline.run(_spec(**{"design.max_die_um": [500, 300]}))
+    assert not d.passed and d.layout is None
+    failed = " ".join(c.detail for c in d.checks if not c.passed)
+    assert "design.max_die_um" in failed
+    judged = [c for c in d.candidates if "dropped, never drawn" not in c.verdict]
+    assert judged and all("design.max_die_um" in c.verdict for c in judged)  # never drawn beyond it
+
+
+@pytest.fixture(scope="module")
+def by_torque():
+    # one drawn scale (4: two of the three pass there), so that each candidate is validated once or twice
+    return pipeline.run(_spec(**{"design.objective": "torque", "validation.enabled": True, "design.candidates": 3,
+                                 "layout.scale": 4}))
+
+
+def test_objective_torque_picks_the_smallest_validated_torque(by_torque):
+    d = by_torque
+    ok = [c for c in d.candidates if c.passed]
+    assert ok, [c.verdict for c in d.candidates]
+    chosen = [c for c in d.candidates if c.rank == d.design.chosen][0]
+    assert chosen.figures["input_torque_uNum_max"] == min(c.figures["input_torque_uNum_max"] for c in ok)
+    assert d.validation.input_torque_uNum_max == pytest.approx(chosen.figures["input_torque_uNum_max"], rel=1e-9)
+    assert d.design.objective_value == pytest.approx(d.validation.input_torque_uNum_max, rel=1e-9)
+
+
+def test_the_compensation_recorded_is_the_drawn_candidates(by_torque):
+    """issue 21: the compensation in design.json is the drawn design's own run: its scale, sweep and linkage."""
+    d, c = by_torque, by_torque.compensation
+    if c is None:
+        pytest.skip("no compensation ran on the drawn candidate")
+    assert (c.scale, c.sweep_deg) == (d.scale, abs(d.hinges[0].beam.sweep_deg))
+    drawn = {n: l.length_um for n, l in d.prb.links.items()}
+    if c.applied:
+        assert c.lengths_um == drawn
+    else:
+        assert drawn == {n: l.length_um for n, l in _kins(d.design_spec())[d.design.chosen - 1].prb.links.items()}
+
+
+def test_design_json_round_trips_the_search(square):
+    from memsyn_cli.design import Design
+
+    back = Design.from_json(square.to_json())
+    assert back.candidates == square.candidates and back.design == square.design
