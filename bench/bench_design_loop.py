@@ -1,4 +1,6 @@
-"""The design loop (issue 10): synthesis -> hinges -> drawing -> validation -> correction, whole.
+"""The design loop (issue 10): synthesis -> hinges -> drawing -> validation -> correction, whole; and the
+design search (issue 18): every example spec through pipeline.run, with the candidates it judged, drew and
+validated (target: 30 s CPU a spec).
 
 Targets from the issue: a four-bar function generator under 5 s, the platform under 10 s, each with
 the number of validation runs it took. Also the platform's scale search without validation, where the
@@ -58,6 +60,43 @@ def _note(result) -> str:
             f"{runs} validation runs{err}{comp}")
 
 
+def _search(name: str):
+    """pipeline.run of an example spec (the design search over its ranked linkages), counting validation runs."""
+    def go():
+        import time
+
+        from memsyn_cli import pipeline
+        from memsyn_cli.spec.design import DesignSpec
+        from memsyn_cli.spec.loader import load
+        from memsyn_cli.validation import validate
+
+        spec, _ = load(ROOT / "specs" / f"{name}.yaml", DesignSpec)
+        runs = []
+
+        def counted(*args):
+            runs.append(args[-1])
+            return validate(*args)
+
+        t0 = time.process_time()
+        design = pipeline.run(spec, device=counted)
+        cpu = time.process_time() - t0
+        return design, len(runs), cpu
+    return go
+
+
+def _search_note(result) -> str:
+    d, runs, cpu = result
+    drawn = {r.candidate for r in d.design_loop if r.reached != "hinges"}
+    validated = {r.candidate for r in d.design_loop if r.reached == "validated"}
+    ch = d.design
+    die = f"{ch.die_um[0]:.0f} × {ch.die_um[1]:.0f} µm" if ch and ch.die_um else "no die"
+    err = d.validation.target_error_deg_max if d.validation is not None else None
+    return (f"{'passes' if d.passed else 'FAILS'}: #{ch.chosen} at scale {d.scale:g}, die {die}"
+            + (f", error {err:.3g}°" if err is not None else "")
+            + f"; {len(d.candidates)} judged, {len(drawn)} drawn, {len(validated)} validated; {len(d.design_loop)} "
+              f"rounds ({len(d.design_loop) / cpu:.1f}/s), {runs} validations ({runs / cpu:.1f}/s); {cpu:.1f} s CPU")
+
+
 CASES = [
     Case("design loop: four-bar function generator (function_log10)", _loop("function_log10", True),
          target_s=5.0, repeat=1, note=_note),
@@ -69,4 +108,7 @@ CASES = [
     Case("design loop: platform, validation inside", _loop("platform_3dof", True), target_s=10.0, repeat=1,
          note=_note),
     Case("design loop: platform scale search, no validation", _loop("platform_3dof", False), repeat=2, note=_note),
+    *[Case(f"design search: {name}", _search(name), target_s=30.0, repeat=1, note=_search_note,
+           once=True)
+      for name in ("function_log10", "fourbar_function", "function_search", "platform_3dof")],
 ]

@@ -55,16 +55,17 @@ def search(spec: DesignSpec, kins: list, material, device=None, exhaustive: bool
                               n=spec.design.candidates)
 
 
-def run(spec: DesignSpec) -> Design:
+def run(spec: DesignSpec, device=None) -> Design:
     """topology -> kinematics (the ranked candidate linkages) -> the design search (hinges, drawing, validation of
-    the best few, memsyn_cli.design_loop); every check collected, none printed."""
+    the best few, memsyn_cli.design_loop); every check collected, none printed. `device`: the validation
+    (memsyn_cli.validation.validate unless given: a bench counts its calls)."""
     topology = graph.build(spec.mechanism)
     checks = graph.checks(topology)
     kins = kinematics.candidates(topology, spec.mechanism, spec.synthesis)
     kin, found = kins[0], None
     if kin.prb is not None:
         material = resolve(spec.material)
-        found = search(spec, kins, material)
+        found = search(spec, kins, material, device)
         kin = kins[found.index]
     checks += kin.checks
     design = dict(name=spec.name, spec=spec.model_dump(mode="json"), topology=topology,

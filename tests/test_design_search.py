@@ -149,17 +149,26 @@ def test_objective_torque_picks_the_smallest_validated_torque(by_torque):
     assert d.design.objective_value == pytest.approx(d.validation.input_torque_uNum_max, rel=1e-9)
 
 
-def test_the_compensation_recorded_is_the_drawn_candidates(by_torque):
-    """issue 21: the compensation in design.json is the drawn design's own run: its scale, sweep and linkage."""
-    d, c = by_torque, by_torque.compensation
-    if c is None:
-        pytest.skip("no compensation ran on the drawn candidate")
-    assert (c.scale, c.sweep_deg) == (d.scale, abs(d.hinges[0].beam.sweep_deg))
+def test_the_compensation_recorded_is_the_drawn_candidates(monkeypatch):
+    """issue 21: when no candidate passes (a 1e-4° budget), the compensation in design.json is the drawn design's
+    own run, its scale, sweep and linkage, though several candidates ran compensation after it."""
+    from memsyn_cli.kinematics import compensate
+
+    monkeypatch.setattr(compensate, "MAX_ITERATIONS", 1)  # one compensated validation per run
+    d = pipeline.run(_spec(**{"validation.enabled": True, "design.candidates": 2, "layout.scale": 4,
+                              "synthesis.max_structural_error_deg": 1e-4}))
+    assert not d.passed
+    ran = {r.candidate for r in d.design_loop if r.changed.startswith("compensation") or "compensation" in r.changed}
+    assert len(ran) == 2  # both candidates compensated: a record taken from the last run could be the other's
+    c = d.compensation
+    assert c is not None and (c.scale, c.sweep_deg) == (d.scale, abs(d.hinges[0].beam.sweep_deg))
     drawn = {n: l.length_um for n, l in d.prb.links.items()}
     if c.applied:
         assert c.lengths_um == drawn
     else:
         assert drawn == {n: l.length_um for n, l in _kins(d.design_spec())[d.design.chosen - 1].prb.links.items()}
+    chosen = [k for k in _kins(d.design_spec()) if k.report["candidate"]["rank"] == d.design.chosen][0]
+    assert d.kinematics["candidate"] == chosen.report["candidate"]  # the kinematics block is the drawn linkage's
 
 
 def test_design_json_round_trips_the_search(square):

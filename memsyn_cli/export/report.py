@@ -19,7 +19,8 @@ import json
 from pathlib import Path
 
 # picture modules whose draw(design, None) returns the Figure (memsyn_cli.export.figure's convention)
-FAMILY = ("memsyn_cli.export.preview", "memsyn_cli.export.finite_plot", "memsyn_cli.export.burmester_plot")
+FAMILY = ("memsyn_cli.export.preview", "memsyn_cli.export.finite_plot", "memsyn_cli.export.burmester_plot",
+          "memsyn_cli.export.search_plot")
 CSS = """body{font-family:system-ui,sans-serif;margin:1.5em auto;max-width:1200px;color:#222}
 h1{font-size:1.5em}h2{font-size:1.15em;border-bottom:1px solid #ccc;margin-top:1.6em}
 table{border-collapse:collapse;font-size:.85em;margin:.4em 0}td,th{border:1px solid #ddd;padding:3px 7px;
@@ -60,6 +61,8 @@ def pictures(design, folder: Path | None) -> dict[str, bytes]:
         targets["preview.png"] = "memsyn_cli.export.preview:draw"
     if getattr(design, "validation", None) is not None:
         targets["validation.png"] = "memsyn_cli.export.validation_plot:draw"
+    if any(c.die_um is not None for c in getattr(design, "candidates", [])):
+        targets["search.png"] = "memsyn_cli.export.search_plot:draw"
     targets.update(_figures(design))
     out = {}
     for name, target in targets.items():
@@ -112,7 +115,7 @@ def _kinematics(design) -> str:
                  ", ".join(f"{n} {v:.4g}" for n, v in c.get("lengths_um", {}).items()),
                  ", ".join(n for n, f in c.get("flipped", {}).items() if f) or "", c.get("branch"),
                  c.get("transmission_min_deg"), c.get("structural_error_deg_max"), c.get("reason")] for c in cands]
-        out += "<h3>Start-angle search: candidates</h3>" + _table(
+        out += "<h3>Start-angle search: the linkages as the synthesis ranks them</h3>" + _table(
             ["rank", "φ₀ (deg)", "ψ₀ (deg)", "links (µm)", "flipped", "branch", "min transmission (deg)",
              "structural error (deg)", "why"], rows)
         out += f"<pre>{_e(json.dumps(k.get('search', {}), indent=1))}</pre>"
@@ -126,6 +129,31 @@ def _kinematics(design) -> str:
                 for p in scan["with_real_points"][:: max(1, len(scan["with_real_points"]) // 40)]]
         out += _table(["crank (deg)", "transmission (deg)", "range closes", "Burmester points (µm)"], rows)
     return out
+
+
+def _search(design) -> str:
+    """The design search: what it optimised, which candidate it drew and why, and every candidate it judged."""
+    choice, cands = getattr(design, "design", None), getattr(design, "candidates", [])
+    if choice is None:
+        return "<p>No design search in this design.</p>"
+    value = "—" if choice.objective_value is None else f"{choice.objective_value:.4g} {choice.objective_unit}"
+    die = "—" if choice.die_um is None else f"{choice.die_um[0]:.0f} × {choice.die_um[1]:.0f} µm"
+    out = (f"<p>objective <b>{_e(choice.objective)}</b>: {_e(value)}; die (device and anchor layers) {_e(die)}; "
+           f"drawn: linkage #{choice.chosen}. {_e(choice.why)}</p>")
+
+    def fig(c, key):
+        v = c.figures.get(key)
+        return "" if v is None else f"{v:.4g}"
+
+    rows = [[c.rank, _e(", ".join(f"{k} {_num(v)}" for k, v in c.freedoms.items())), c.reached,
+             "" if c.scale is None else f"{c.scale:g}", _e(c.hinge),
+             "" if c.die_um is None else f"{c.die_um[0]:.0f} × {c.die_um[1]:.0f}",
+             fig(c, "target_error_deg_max") or fig(c, "target_error_um_max"),
+             fig(c, "input_torque_uNum_max") or fig(c, "input_force_uN_max"), fig(c, "peak_strain_max"),
+             f'<span class="{"pass" if c.passed else "fail"}">{"pass" if c.passed else "fail"}</span>',
+             ("<b>" + _e(c.verdict) + "</b>") if c.rank == choice.chosen else _e(c.verdict)] for c in cands]
+    return out + _table(["rank", "freedoms", "reached", "scale", "hinge", "die (µm)", "target error",
+                         "input torque", "peak strain", "", "why"], rows, raw=True)
 
 
 def _hinges(design) -> str:
@@ -179,6 +207,7 @@ def render(design, folder: Path | None = None, gif: bytes | None = None) -> str:
              (_img(gif, "image/gif", "motion.gif: the device and its PRB linkage through the motion") if gif else ""),
              "<h2>PRB linkage</h2>", _linkage(design),
              "<h2>Kinematics</h2>", _kinematics(design),
+             "<h2>Design search</h2>", _search(design),
              "<h2>Hinges</h2>", _hinges(design),
              "<h2>Validation</h2>", _validation(design),
              "<h2>Spec</h2>", f"<pre>{_e(yaml.safe_dump(design.spec, sort_keys=False))}</pre>",
