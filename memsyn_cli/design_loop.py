@@ -1,30 +1,37 @@
-"""The design loop past the linkage (DESIGN.md §1): one readable iteration from a PRB linkage to a device.
+"""The design search and its loop past the linkage (DESIGN.md §1; docs/design-loop.md).
 
-    for each candidate (drawn scale, hinge variant), cheapest judgement first:
-        place the hinges on the scaled linkage   -> hinge checks (strain, range, centre, drift: no polygons)
-        draw the device (coarse arcs)            -> fit checks on the polygons (bodies, trenches, collisions)
-        validate the drawn device                -> the device's own motion against the spec's budget
-        (function generators: compensate the synthesis for the device's error, and validate again)
-        draw it at the spec's arc tolerance      -> the layout that would be written (only what passed)
-        stop at the first candidate that passes; otherwise change what the loop may change and go round
+    for each standard scale, smallest first (a task of angles; the spec's positions otherwise):
+        for each candidate linkage still judged (the synthesis's ranked ones, best first):   `search`
+            for each hinge variant (the arc's sweeps, then other hinge types):                `_at_scale`
+                place the hinges on the scaled linkage   -> hinge checks (strain, range, centre, drift)
+                draw the device (coarse arcs)            -> fit checks on the polygons, the die ceiling
+                validate the drawn device                -> its own motion against the spec's budget
+                (function generators: compensate the synthesis for the device's error, validate again;
+                 strain or a closing gap: re-size the hinges from what the validation measured)
+                draw it at the spec's arc tolerance      -> the layout that would be written
+    the chosen design: the best by design.objective among each candidate's first design that passes
 
-What the loop may change:
-- the drawn scale, for a task of angles only (memsyn_cli.scale: positions are the user's). Once a
-  validated device misses its target, the loop jumps to the scale the error asks for (the error
-  falls as a power of the scale, measured from the validated rounds) instead of trying every one;
-- the hinge variant: the arc's sweep, when the spec does not fix it. A longer sweep fits the
-  same profiles into a smaller radius, and the hinge keeps its centre better under the joint
-  forces: its translational stiffness grows against its rotational one (docs/design-loop.md);
-- the hinge sizes, from what the validation measured (`learn`): a beam strained beyond the limit
-  by the joint forces is lengthened, a pin that meets its socket gets a wider clearance;
-- the linkage itself, for a function generator (Freudenstein): compliance-compensated synthesis
-  (`_compensate`, maths in memsyn_cli.kinematics.compensate) shifts the synthesis's output targets by
-  the drawn device's error at the precision points and re-synthesises, re-places, redraws and
-  re-validates, so that the device, not its linkage, passes through the spec's points.
-Every round is recorded (`design_loop[]` in design.json): what changed, its figures, how far it
-got and why it went on or stopped. Where nothing passes at the size asked for, a failed `scale`
-check says what would make it fit (larger poses by a factor, a shallower etch, a thinner beam);
-where no drawn device meets its budget, a failed `design-loop` check names what limits it.
+A candidate whose links cross (or whose linkage fails its own checks while another's pass) is dropped before
+it is drawn; a hinge variant that fails a check no scale mends is dropped for every scale; when every
+variant is dropped the candidate is too: nothing scale-free is ever grown. The scale is raised only after
+every candidate and variant was judged at it, never past design.max_die_um, and (objective area) not for a
+candidate whose joints alone would span more than the best die found. Once a validated device misses its
+target, its candidate jumps to the scale the error asks for (`needed_scale`), and a pass after a jump is
+refined by bisection over the standard scales skipped (`_refine`).
+
+What the loop may change for one candidate:
+- the hinge variant (`variants`): the arc's sweep when the spec does not fix it (a longer sweep fits the
+  same profiles into a smaller radius, and the hinge keeps its centre better under the joint forces), and
+  every other hinge type memsyn_cli.hinges.substitute knows that hinges.type allows;
+- the hinge sizes, from what the validation measured (`learn`): a beam strained beyond the limit by the
+  joint forces is lengthened, a pin that meets its socket gets a wider clearance;
+- the linkage itself (a Compensator: function generators today): compliance-compensated synthesis
+  (`_compensate`, maths in memsyn_cli.kinematics.compensate) shifts the synthesis's targets by the drawn
+  device's error at the precision points and re-synthesises, re-places, redraws and re-validates.
+Every round is recorded (`design_loop[]`, with the candidate it judged), every candidate too (`candidates[]`:
+how far it got, its figures, why it lost or was chosen), and the choice (`design`: objective, value, die).
+Where nothing passes, a failed `scale` check (nothing validated) or `design-loop` check (validated, over
+budget) names what limits the best candidate and what the user could change.
 """
 
 from __future__ import annotations
@@ -854,9 +861,9 @@ def _failed(run: _Run, spec, material, rounds, angles, n: int) -> Outcome:
     if best is None:  # every variant failed a scale-free check before any was judged, or the linkage was dropped
         best = cands.cheap(scales.candidates(lspec.scale, angles)[0], variants(spec.hinges)[0])
     s = best.scale
-    some = f"none of the {n} candidate linkages" if n > 1 else "no candidate"
+    some = f"none of the {n} candidate linkages' drawn devices meets" if n > 1 else "no candidate's drawn device meets"
     if best.validation is not None:
-        text = (f"{some}' drawn devices meet the budget (best: linkage #{run.cand.rank}, scale {s:g}, hinge "
+        text = (f"{some} the budget (best: linkage #{run.cand.rank}, scale {s:g}, hinge "
                 f"{_label(best.variant)}, failing {', '.join(best.failed())}); what limits it: "
                 f"{limit(prb, best, material)}; what could change it: {advice(spec, best)}")
     elif not extra[0].passed:

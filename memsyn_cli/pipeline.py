@@ -79,7 +79,9 @@ def run(spec: DesignSpec, device=None) -> Design:
                       compensation=out.compensation, candidates=found.records, design=found.choice)
         if out.drawn is not None and out.passed:  # never draw overlapping shapes, nor a device that misses its budget
             design["layout"] = layout.to_layout(prb.scaled(out.scale), out.drawn, spec.layout)
-            design["design"] = found.choice.model_copy(update={"die_um": die_of(design["layout"])})
+            die = die_of(design["layout"])  # the written silicon's own bounding box (on the 1 nm grid)
+            area = {"objective_value": die[0] * die[1] * 1e-6} if found.choice.objective == "area" else {}
+            design["design"] = found.choice.model_copy(update={"die_um": die, **area})
             design["layout"] = frame.complete(design["layout"], spec, spec.name)  # etch, die, text, marks
             valid = layout.validity(design["layout"])
             checks.append(valid)

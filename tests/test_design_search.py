@@ -85,8 +85,9 @@ def test_a_crossing_first_candidate_is_dropped_without_a_round(square):
 def test_die_is_the_written_layouts_bounding_box(square):
     x, y = _layout_die(square)
     assert square.design.die_um == pytest.approx((x, y), abs=1e-6)
-    assert square.design.objective == "area" and square.design.objective_value == pytest.approx(
-        [c for c in square.candidates if c.rank == square.design.chosen][0].objective_value, rel=1e-6)
+    assert square.design.objective == "area" and square.design.objective_value == pytest.approx(x * y * 1e-6, rel=1e-9)
+    chosen = [c for c in square.candidates if c.rank == square.design.chosen][0]
+    assert chosen.die_um == pytest.approx((x, y), abs=0.01)  # the loop's drawing is the one written (1 nm grid)
 
 
 def _exhaustive(spec, objective):
