@@ -312,6 +312,9 @@ def _input_ceilings(v, dspec) -> list[Check]:
 Validate = Callable[[float, list[Hinge]], Any]  # (drawn scale, hinges as placed) -> Validation (with .checks)
 MAX_RESIZE = 4  # rounds of re-sizing one candidate's hinges from its validation
 MAX_GROWTH = 2.0  # a re-size lengthens a beam by at most this factor per round
+# validations one candidate may spend at one scale (re-sizes and compensation of every hinge variant together):
+# a device this far from its budget after so many is not mended by more of the same at this size
+MAX_VALIDATIONS_PER_SCALE = 10
 
 
 @dataclass
@@ -395,16 +398,18 @@ def search(cands: list[Candidate], spec, material, *, angles: bool, exhaustive: 
         for run in runs:
             if not run.live or (s < run.floor and s != scales.SCALES[-1]):
                 continue
-            run.stopped = _beyond(run, s, spec.design, None if exhaustive else _leader(runs, spec.design))
+            leader = None if exhaustive else _leader(runs, spec.design)
+            at = _jump_back(run, s, leader)
+            run.stopped = _beyond(run, at, spec.design, leader)
             if run.stopped:
                 continue
-            missed = _at_scale(run, s, spec, material)
+            missed = _at_scale(run, at, spec, material)
             if run.passed is not None and angles:
                 _refine(run, spec, material)
             if not run.variants and run.live:
                 run.stopped = "every hinge variant fails a check no scale mends: dropped, never grown"
             elif angles and missed is not None and run.live:
-                run.seen.append((s, missed))
+                run.seen.append((at, missed))
                 run.floor = needed_scale(run.seen, _target(run.best.validation)[1])
                 run.note = f"scale raised: the validated error {missed:.3g}° asks for ≥ {run.floor:.3g}"
         if not any(run.live for run in runs):
@@ -414,6 +419,19 @@ def search(cands: list[Candidate], spec, material, *, angles: bool, exhaustive: 
             run.stopped = (f"no standard scale up to {scales.SCALES[-1]} passes" if angles and spec.layout.scale == "auto"
                            else "it does not pass at the scale the spec asks for")
     return _choose(runs, spec, material, angles, rounds)
+
+
+def _jump_back(run: _Run, s: float, leader: float | None) -> float:
+    """The scale to judge candidate `run` at instead of s: where its validated error made it jump to s but its
+    joints alone at s would span more than the best die found (`leader`, mm²), the largest standard scale it
+    skipped that could still win (its pass there would be refined down like any other); else s."""
+    if leader is None or not run.seen or math.prod(linkage_span_um(run.cand.prb, s)) * 1e-6 < leader:
+        return s
+    lo = max(x for x, _ in run.seen)
+    skipped = [m for m in scales.SCALES if lo < m < s and math.prod(linkage_span_um(run.cand.prb, m)) * 1e-6 < leader]
+    if skipped:
+        run.note = f"scale {skipped[-1]:g}, not {s:g}: the largest it skipped whose die could still be the smallest"
+    return skipped[-1] if skipped else s
 
 
 def _refine(run: _Run, spec, material) -> None:
@@ -484,6 +502,10 @@ def _at_scale(run: _Run, s: float, spec, material) -> float | None:
         cur, val, it = run.cands, run.cand.validate, None  # the linkage drawn: the synthesis's until compensation moves it
         widened_at = None  # the smallest gap (µm) when the loop last widened a clearance
         for attempt in range(MAX_RESIZE + 1):
+            if sum(run.rounds[k - 1].scale == s and run.rounds[k - 1].reached == "validated"
+                   for k in run.mine) >= MAX_VALIDATIONS_PER_SCALE:
+                run.then(f"{MAX_VALIDATIONS_PER_SCALE} validations spent at scale {s:g}: the loop moves on")
+                break
             j = cur.drawn(s, variant, learnt)
             if not j.passed:
                 free = j.scale_free()

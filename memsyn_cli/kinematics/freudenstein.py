@@ -252,10 +252,14 @@ def _ranked(mechanism, synthesis, by: str = "structural-error") -> list[Kinemati
                          f"{opt.max_link_ratio:g}:1; widen the start-angle "
                          "intervals, change the spans (phi_span_deg, psi_span_deg) or the frame (ground_um)",
                          "synthesis.function")
-    results, crossing = [], 0
-    for k in order[: 10 * opt.keep if by == "compactness" else 3 * opt.keep]:
-        if len(results) - crossing >= 3 * opt.keep:
-            break
+    results, pool = [], order[: 3 * opt.keep]
+    if by == "compactness":  # for the device: links that cross collide at any drawn scale (the design search
+        # drops them undrawn); the pool is the compactest that do not, with the first few that do, at their rank
+        crossed = scr.crossing[order]
+        fine = np.flatnonzero(~crossed)[: 3 * opt.keep]  # positions in `order`
+        cross = np.flatnonzero(crossed[: (fine[-1] if len(fine) else len(order)) + 1])[: opt.keep]
+        pool = order[np.sort(np.r_[fine, cross].astype(int))]
+    for k in pool:
         fmap = FunctionMap(fs, float(scr.phi0[k]), float(scr.psi0[k]))
         phi, psi = fmap.pairs()
         try:
@@ -264,10 +268,6 @@ def _ranked(mechanism, synthesis, by: str = "structural-error") -> list[Kinemati
             results.append(({"phi_start_deg": math.degrees(scr.phi0[k]), "psi_start_deg": math.degrees(scr.psi0[k]),
                              "failed": ["synthesis"], "refused": exc.message}, None))
             continue
-        if by == "compactness":  # the design search drops links whose centre lines cross (they collide at any
-            from memsyn_cli.scale import link_crossing  # drawn scale): more are synthesised to make up for them
-
-            crossing += not link_crossing(res.prb).passed
         r = res.report
         cand = {"phi_start_deg": round(math.degrees(fmap.phis), 9), "psi_start_deg": round(math.degrees(fmap.psis), 9),
                 "lengths_um": {n: res.prb.links[n].length_um for n in ("ground", "input", "coupler", "output")},

@@ -68,6 +68,7 @@ class Screen:
     # 1/sin μ, the hinges' translation with them; the scale that keeps the error in budget grows as
     # 1/(shortest link · sin μ), the die as span × that scale²
     compactness: np.ndarray
+    crossing: np.ndarray  # bool: the input and output links, or the frame and the coupler, cross somewhere in the range
 
     def failed(self, min_mu: float, max_se: float) -> np.ndarray:
         """Number of failed judgements per node (a defective node fails all four)."""
@@ -161,6 +162,7 @@ def screen(t: np.ndarray, s: np.ndarray, span_phi: float, span_psi: float, phi0s
         tmin = np.min(np.minimum(mu, 180 - mu), axis=1)
         xs, ys = np.concatenate([Lx, Ex, np.zeros_like(Lx[:, :1]), np.full_like(Lx[:, :1], d)], 1), np.c_[Ly, Ey, 0 * Ly[:, :1]]
         span = np.ptp(xs, axis=1) * np.ptp(ys, axis=1)
+        crossing = _cross((0.0, 0.0), (Lx, Ly), (d, 0.0), (Ex, Ey)) | _cross((0.0, 0.0), (d, 0.0), (Lx, Ly), (Ex, Ey))
     with np.errstate(invalid="ignore"):
         ls = np.stack([A_, b, C_, np.full_like(A_, d)], -1)
         proportioned = np.max(ls, -1) <= max_ratio * np.min(ls, -1)
@@ -171,7 +173,15 @@ def screen(t: np.ndarray, s: np.ndarray, span_phi: float, span_psi: float, phi0s
                   sigma=sigma, valid=valid, grashof_ok=g, transmission_min_deg=np.where(valid, tmin, np.nan),
                   structural_error_deg=np.where(valid, se, np.nan), span_um2=np.where(valid, span, np.nan),
                   compactness=np.where(valid, span / (np.min(ls, -1) * np.sin(np.radians(np.maximum(tmin, 1e-3)))) ** 2,
-                                       np.nan))
+                                       np.nan), crossing=valid & np.any(crossing, axis=1))
+
+
+def _cross(p, q, r, s) -> np.ndarray:
+    """Whether segments pq and rs cross inside both (arrays of endpoints, broadcast): opposite orientations."""
+    def side(a, b, c):
+        return (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+
+    return (side(r, s, p) * side(r, s, q) < 0) & (side(p, q, r) * side(p, q, s) < 0)
 
 
 def rank(candidates: list[dict], device_error: Callable[[dict], float | None] | None = None,

@@ -71,7 +71,7 @@ class DesignSearchSpec(Strict):
     max_input_force_uN: Positive | None = None  # optional ceiling on the validated input force (force actuation)
     # how many of the synthesis's ranked linkages (best first by their cheap linkage measures) are drawn and
     # validated; each judged at the smallest scale first, the scale raised only after all were judged at it
-    candidates: StrictInt = Field(5, ge=1, le=50)
+    candidates: StrictInt = Field(4, ge=1, le=50)
 
 
 ARC_TOLERANCE_PER_LINE = 10  # the arc tolerance is at most this fraction of the minimum line
