@@ -177,3 +177,15 @@ def test_design_json_round_trips_the_search(square):
 
     back = Design.from_json(square.to_json())
     assert back.candidates == square.candidates and back.design == square.design
+
+
+def test_search_picture_shows_what_its_legend_lists(by_torque, square):
+    from memsyn_cli.export import search_plot
+    from tests.pictures import check_figure
+
+    assert search_plot.drawable(by_torque) and not search_plot.drawable(square)  # square: validation off
+    assert check_figure(search_plot.draw(by_torque), "search.png") == []
+    passing = [(c.die_um[0] * c.die_um[1], c.figures["target_error_deg_max"]) for c in by_torque.candidates if c.passed]
+    front = search_plot.pareto(passing)  # independent: no passing point is both smaller and more accurate
+    assert all(not any(a <= passing[i][0] and b <= passing[i][1] and (a, b) != passing[i] for a, b in passing)
+               for i in front)

@@ -61,7 +61,9 @@ def pictures(design, folder: Path | None) -> dict[str, bytes]:
         targets["preview.png"] = "memsyn_cli.export.preview:draw"
     if getattr(design, "validation", None) is not None:
         targets["validation.png"] = "memsyn_cli.export.validation_plot:draw"
-    if any(c.die_um is not None for c in getattr(design, "candidates", [])):
+    from memsyn_cli.export import search_plot
+
+    if search_plot.drawable(design):
         targets["search.png"] = "memsyn_cli.export.search_plot:draw"
     targets.update(_figures(design))
     out = {}
