@@ -188,7 +188,8 @@ def variants(hspec) -> list[tuple]:
     sweeps = ((float(hspec.sweep_deg),) if "sweep_deg" in hspec.model_fields_set
               else tuple(dict.fromkeys((*SWEEPS_DEG, float(hspec.sweep_deg)))))
     types = [t for t in substitute.HINGE_TYPES if hspec.type in ("auto", t)]
-    out = [(("sweep_deg", w),) for w in sweeps] if "arc" in types or not types else []
+    arc = (("type", "arc"),) if len(types) > 1 else ()  # which type, where the substitution could choose another
+    out = [(("sweep_deg", w), *arc) for w in sweeps] if "arc" in types or not types else []
     out += [(("type", t),) for t in types if t != "arc"]
     return out
 

@@ -189,3 +189,18 @@ def test_search_picture_shows_what_its_legend_lists(by_torque, square):
     front = search_plot.pareto(passing)  # independent: no passing point is both smaller and more accurate
     assert all(not any(a <= passing[i][0] and b <= passing[i][1] and (a, b) != passing[i] for a, b in passing)
                for i in front)
+
+
+def test_every_hinge_type_the_substitution_knows_is_a_variant(monkeypatch):
+    """The hinge variants are spec updates: today the arc's sweeps; a type added to substitute.HINGE_TYPES (issue
+    19) joins the search with no edit of the loop, and hinges.type limits it."""
+    from memsyn_cli.design_loop import variants
+    from memsyn_cli.hinges import substitute
+    from memsyn_cli.spec.hinge_design import HingeDesignSpec
+
+    assert variants(HingeDesignSpec()) == [(("sweep_deg", 220.0),), (("sweep_deg", 180.0),)]
+    assert variants(HingeDesignSpec(sweep_deg=200)) == [(("sweep_deg", 200.0),)]
+    monkeypatch.setattr(substitute, "HINGE_TYPES", ("arc", "multi-beam"))
+    assert [dict(v).get("type") for v in variants(HingeDesignSpec())] == ["arc", "arc", "multi-beam"]
+    assert variants(HingeDesignSpec(type="multi-beam")) == [(("type", "multi-beam"),)]
+    assert [dict(v).get("type") for v in variants(HingeDesignSpec(type="arc"))] == [None, None]
