@@ -296,19 +296,25 @@ def _ranked(mechanism, synthesis, by: str = "structural-error") -> list[Kinemati
                   "the smallest die it asks for (compactness: the joints' span over the range / (shortest link · "
                   "sin μ_min)²)")
               + " (the design search draws and validates the best few: design.json candidates[])"}
+    found = f"{n_valid} distinct defect-free linkages from {len(scr.valid)} start-angle nodes"
+    return _results([(c, of[id(c)]) for c in (ranked if by == "compactness" else ranked[: opt.keep])
+                     if of[id(c)] is not None], keep, record, found)
+
+
+def _results(ranked: list, keep: list, record: dict, found: str) -> list[KinematicsResult]:
+    """The ranked (candidate record, synthesis) pairs as KinematicsResults, each report with the search's record and
+    its own `candidate` {rank, freedoms, measures} (memsyn_cli.kinematics.candidates)."""
     out = []
-    for c in ranked if by == "compactness" else ranked[: opt.keep]:
-        res = of[id(c)]
-        if res is None:
-            continue
+    for c, res in ranked:
+        rank = len(out) + 1
         freedoms = {"phi_start_deg": c["phi_start_deg"], "psi_start_deg": c["psi_start_deg"], "branch": c["branch"],
                     "flipped": ", ".join(n for n, f in c["flipped"].items() if f) or "none"}
+        measures = _measures(res, {k: c[k] for k in ("span_um2", "compactness")})
         report = dict(res.report, candidates=keep, search=record,
-                      candidate={"rank": len(out) + 1, "freedoms": freedoms, "measures": _measures(res, {k: c[k] for k in ("span_um2", "compactness")})})
+                      candidate={"rank": rank, "freedoms": freedoms, "measures": measures})
         checks = list(res.checks) + [check("start-angle-search", True,
-                                           f"{n_valid} distinct defect-free linkages from {len(scr.valid)} start-angle "
-                                           f"nodes; this one φ₀ = {c['phi_start_deg']:.4g}°, ψ₀ = "
-                                           f"{c['psi_start_deg']:.4g}° (linkage rank {len(out) + 1}: {c['reason']})")]
+                                           f"{found}; this one φ₀ = {c['phi_start_deg']:.4g}°, ψ₀ = "
+                                           f"{c['psi_start_deg']:.4g}° (linkage rank {rank}: {c['reason']})")]
         out.append(KinematicsResult(method="freudenstein", prb=res.prb, report=report, checks=checks))
     return out
 
