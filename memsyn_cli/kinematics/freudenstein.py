@@ -203,6 +203,34 @@ def _function_fourbar(mechanism, synthesis, phi, psi, fmap):
 
 def _searched(mechanism, synthesis) -> KinematicsResult:
     """Search the free start angles (kinematics.search), synthesise the best nodes in full, keep the top N."""
+    return _ranked(mechanism, synthesis)[0]
+
+
+def candidates(topology, mechanism, synthesis) -> list[KinematicsResult]:
+    """Every linkage the spec's free start angles allow, best first (memsyn_cli.kinematics.candidates):
+    the search's ranked linkages (exact Freudenstein at each start-angle node, both assembly branches,
+    links turned by 180° where Freudenstein gives a negative length), each a complete synthesis whose
+    report carries `candidate` {rank, freedoms, measures}. Ranked for the device: those that pass every check
+    of the linkage first, then the compactest (the joints' span over the motion: the die at a given scale);
+    the synthesis alone (`synthesize`) ranks by structural error. Fixed angles or pairs: the one synthesis."""
+    if synthesis.function is None or not synthesis.function.searched or topology.kind != "fourbar":
+        return [synthesize(topology, mechanism, synthesis)]
+    return _ranked(mechanism, synthesis, by="compactness")
+
+
+def _measures(res: KinematicsResult, span: dict) -> dict:
+    """The cheap linkage measures a candidate is ranked by (and the search shows)."""
+    r, links = res.report, [l.length_um for l in res.prb.links.values()]
+    an = r["fourbars"][0]["analysis"]
+    out = {"transmission_min_deg": an["transmission_min_deg"], "structural_error_deg_max": r.get("structural_error_deg_max"),
+           "link_ratio": max(links) / min(links), "longest_link_um": max(links), **span}
+    return {k: float(v) for k, v in out.items() if isinstance(v, (int, float))}
+
+
+def _ranked(mechanism, synthesis, by: str = "structural-error") -> list[KinematicsResult]:
+    """The searched start angles' linkages, ranked best first (kinematics.search.rank) by `by` (structural-error
+    or compactness) after their failed checks, each a KinematicsResult whose report has the search's record
+    (`candidates`, `search`) and its own `candidate` entry."""
     from memsyn_cli.kinematics import search
 
     fs, opt = synthesis.function, synthesis.search
@@ -215,7 +243,7 @@ def _searched(mechanism, synthesis) -> KinematicsResult:
                  else np.array([getattr(unit, f"{a}s")])) for a in ("phi", "psi")}
     scr = search.screen(t, s_, unit.phif - unit.phis, unit.psif - unit.psis, nodes["phi"], nodes["psi"], d,
                         unit.output_fraction, opt.grashof, opt.max_link_ratio)
-    order = scr.order(synthesis.min_transmission_deg, synthesis.max_structural_error_deg)
+    order = scr.order(synthesis.min_transmission_deg, synthesis.max_structural_error_deg, by)
     n_valid = len(order)
     where = (f"φ₀ {_interval(fs.phi_start_deg, fs.phi_range_deg)}, ψ₀ {_interval(fs.psi_start_deg, fs.psi_range_deg)}")
     if n_valid == 0:
@@ -224,8 +252,14 @@ def _searched(mechanism, synthesis) -> KinematicsResult:
                          f"{opt.max_link_ratio:g}:1; widen the start-angle "
                          "intervals, change the spans (phi_span_deg, psi_span_deg) or the frame (ground_um)",
                          "synthesis.function")
-    results = []
-    for k in order[: min(n_valid, 3 * opt.keep)]:
+    results, pool = [], order[: 3 * opt.keep]
+    if by == "compactness":  # for the device: links that cross collide at any drawn scale (the design search
+        # drops them undrawn); the pool is the compactest that do not, with the first few that do, at their rank
+        crossed = scr.crossing[order]
+        fine = np.flatnonzero(~crossed)[: 3 * opt.keep]  # positions in `order`
+        cross = np.flatnonzero(crossed[: (fine[-1] if len(fine) else len(order)) + 1])[: opt.keep]
+        pool = order[np.sort(np.r_[fine, cross].astype(int))]
+    for k in pool:
         fmap = FunctionMap(fs, float(scr.phi0[k]), float(scr.psi0[k]))
         phi, psi = fmap.pairs()
         try:
@@ -240,31 +274,49 @@ def _searched(mechanism, synthesis) -> KinematicsResult:
                 "flipped": r["flipped"], "branch": r["branch"],
                 "grashof_class": r["fourbars"][0]["analysis"]["grashof_class"],
                 "transmission_min_deg": r["fourbars"][0]["analysis"]["transmission_min_deg"],
-                "structural_error_deg_max": r.get("structural_error_deg_max"),
+                "structural_error_deg_max": r.get("structural_error_deg_max"), "span_um2": float(scr.span_um2[k]),
+                "compactness": float(scr.compactness[k]),
                 "failed": [c.name for c in res.checks if not c.passed]}
         results.append((cand, res))
-    ranked = search.rank([c for c, _ in results])
-    best = next(res for c, res in results if c is ranked[0])
-    if best is None:
+    ranked = search.rank([c for c, _ in results], by="structural_error_deg_max" if by == "structural-error" else "compactness")
+    of = {id(c): res for c, res in results}
+    if of[id(ranked[0])] is None:
         raise InputError(f"no start angles in {where} give a linkage memsyn can build: "
                          + ranked[0].get("refused", "") + "; widen the intervals or change the spans",
                          "synthesis.function")
     keep = [{k: v for k, v in c.items() if k != "failed"} | {"failed_checks": c["failed"]} for c in ranked[: opt.keep]]
-    report = dict(best.report)
-    report["candidates"] = keep
-    report["search"] = {"phi_start_deg": _interval(fs.phi_start_deg, fs.phi_range_deg),
-                        "psi_start_deg": _interval(fs.psi_start_deg, fs.psi_range_deg),
-                        "grid": opt.grid, "nodes": int(len(scr.valid)), "linkages_valid": n_valid,
-                        "nodes_passing_screen": int(np.sum(scr.failed(synthesis.min_transmission_deg,
-                                                                      synthesis.max_structural_error_deg) == 0)),
-                        "synthesised": len(results), "grashof": opt.grashof,
-                        "ranking": "defect-free first; then fewer failed checks; then smaller structural error "
-                                   "(the validated device's error decides first once validation ranks candidates)"}
-    checks = list(best.checks) + [check("start-angle-search", True,
-                                        f"{n_valid} distinct defect-free linkages from {len(scr.valid)} start-angle nodes; "
-                                        f"chosen φ₀ = {keep[0]['phi_start_deg']:.4g}°, ψ₀ = "
-                                        f"{keep[0]['psi_start_deg']:.4g}° ({keep[0]['reason']})")]
-    return KinematicsResult(method="freudenstein", prb=best.prb, report=report, checks=checks)
+    record = {"phi_start_deg": _interval(fs.phi_start_deg, fs.phi_range_deg),
+              "psi_start_deg": _interval(fs.psi_start_deg, fs.psi_range_deg),
+              "grid": opt.grid, "nodes": int(len(scr.valid)), "linkages_valid": n_valid,
+              "nodes_passing_screen": int(np.sum(scr.failed(synthesis.min_transmission_deg,
+                                                            synthesis.max_structural_error_deg) == 0)),
+              "synthesised": len(results), "grashof": opt.grashof,
+              "ranking": "defect-free first; then fewer failed checks; then " + (
+                  "smaller structural error" if by == "structural-error" else
+                  "the smallest die it asks for (compactness: the joints' span over the range / (shortest link · "
+                  "sin μ_min)²)")
+              + " (the design search draws and validates the best few: design.json candidates[])"}
+    found = f"{n_valid} distinct defect-free linkages from {len(scr.valid)} start-angle nodes"
+    return _results([(c, of[id(c)]) for c in (ranked if by == "compactness" else ranked[: opt.keep])
+                     if of[id(c)] is not None], keep, record, found)
+
+
+def _results(ranked: list, keep: list, record: dict, found: str) -> list[KinematicsResult]:
+    """The ranked (candidate record, synthesis) pairs as KinematicsResults, each report with the search's record and
+    its own `candidate` {rank, freedoms, measures} (memsyn_cli.kinematics.candidates)."""
+    out = []
+    for c, res in ranked:
+        rank = len(out) + 1
+        freedoms = {"phi_start_deg": c["phi_start_deg"], "psi_start_deg": c["psi_start_deg"], "branch": c["branch"],
+                    "flipped": ", ".join(n for n, f in c["flipped"].items() if f) or "none"}
+        measures = _measures(res, {k: c[k] for k in ("span_um2", "compactness")})
+        report = dict(res.report, candidates=keep, search=record,
+                      candidate={"rank": rank, "freedoms": freedoms, "measures": measures})
+        checks = list(res.checks) + [check("start-angle-search", True,
+                                           f"{found}; this one φ₀ = {c['phi_start_deg']:.4g}°, ψ₀ = "
+                                           f"{c['psi_start_deg']:.4g}° (linkage rank {rank}: {c['reason']})")]
+        out.append(KinematicsResult(method="freudenstein", prb=res.prb, report=report, checks=checks))
+    return out
 
 
 def _interval(start, rng) -> list | float:
