@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from memsyn_cli import __version__
+from memsyn_cli.actuator.model import Actuator
 from memsyn_cli.checks import Check
 from memsyn_cli.design_loop import CandidateRecord, DesignChoice, LoopRound
 from memsyn_cli.kinematics.compensate import Compensation
@@ -14,6 +16,7 @@ from memsyn_cli.hinges.model import Hinge
 from memsyn_cli.layout.model import Layout
 from memsyn_cli.prb import PrbLinkage
 from memsyn_cli.topology.graph import Topology
+from memsyn_cli.validation.modal import DeviceModes
 from memsyn_cli.validation.model import Validation
 
 
@@ -36,6 +39,8 @@ class Design(BaseModel):
     compensation: Compensation | None = None  # compliance-compensated synthesis (function generators, issue 10)
     design: DesignChoice | None = None  # the design search: objective, its value, the die, which candidate and why
     candidates: list[CandidateRecord] = Field(default_factory=list)  # every candidate linkage the search judged
+    modal: DeviceModes | None = None  # the drawn device's first in-plane modes (validation.modal)
+    actuator: Actuator | None = None  # the actuator sized from the validated load, drawn when a rotary comb (issue 24)
     checks: list[Check] = Field(default_factory=list)
 
     @model_validator(mode="after")
@@ -159,8 +164,9 @@ def load(path) -> Design:
         if path.stat().st_size > MAX_DESIGN_BYTES:
             raise InputError(f"larger than {MAX_DESIGN_BYTES // 2**20} MB, so not a design.json memsyn wrote", "", str(path))
         text = path.read_text(encoding="utf-8")
-        json.loads(text, parse_constant=_refuse_constant)  # syntax errors with their line, NaN/Infinity refused
-        return Design.model_validate_json(text, strict=True)  # "1" and true are not layer numbers
+        if _CONSTANT.search(text):  # NaN/Infinity, which JSON has not: refused, naming the field (json.loads finds it)
+            json.loads(text, parse_constant=_refuse_constant)
+        return Design.model_validate_json(text, strict=True)  # the one parse; "1" and true are not layer numbers
     except OSError as exc:
         raise InputError(f"cannot read: {exc.strerror}", "", str(path)) from None
     except UnicodeDecodeError:
@@ -175,11 +181,27 @@ def load(path) -> Design:
                          _line_of_field(text, field) or _line_of_token(text, exc.args[0])) from None
     except ValidationError as exc:
         e = exc.errors(include_url=False)[0]
+        if e["type"] == "json_invalid":  # pydantic's parser: "<what> at line L column C"
+            raise _syntax(str(e.get("ctx", {}).get("error", e["msg"])), str(path)) from None
         field, msg = ".".join(map(str, e["loc"])), e["msg"].removeprefix("Value error, ")
         if not field and ": " in msg:  # a cross-reference check names its own field
             field, msg = msg.split(": ", 1)
         raise InputError(f"not a valid memsyn design.json: {msg}", field or "design", str(path),
                          _line_of_field(text, field) or 1) from None
+
+
+def _syntax(error: str, path: str):
+    """A JSON syntax error of pydantic's parser as the one line of a syntax error (with its line)."""
+    from memsyn_cli.errors import InputError
+
+    m = re.fullmatch(r"(.*) at line (\d+) column (\d+)", error)
+    what, line, col = (m.group(1), int(m.group(2)), m.group(3)) if m else (error, 1, "1")
+    if "recursion limit" in what:
+        return InputError("invalid JSON: nested too deeply to be a design.json", "", path, 1)
+    return InputError(f"invalid JSON: {what} (column {col})", "", path, line)
+
+
+_CONSTANT = re.compile(r"(?<![\w\"])-?(NaN|Infinity)(?![\w\"])")
 
 
 def _line_of_field(text: str, field: str) -> int | None:

@@ -202,7 +202,7 @@ def _hinge_figures(prb: PrbLinkage, hinges: list[Hinge]) -> dict[str, float]:
     if not hinges:
         return {}
     drift = max(h.drift_um / min(prb.links[l].length_um for l in h.beam_link) for h in hinges)
-    return {"radius_um_max": max(h.beam.radius_um for h in hinges), "drift_fraction_max": drift,
+    return {"radius_um_max": max(h.size_um for h in hinges), "drift_fraction_max": drift,
             "hinge_strain_max": max(h.peak_strain_at_required for h in hinges)}
 
 
@@ -704,7 +704,8 @@ def _compensate(j: _Judged, cur: _Candidates, val, it: comp_.Broyden, comp: comp
     it.x = x
     it.observe(x, r, _target(j.validation)[0])
     err, budget = _target(j.validation)
-    record(j, f"the drawn device misses its target by {err:.3g}° (budget {budget:g}°): compensation shifts the "
+    unit = "°" if err == getattr(j.validation, "target_error_deg_max", None) else " µm"
+    record(j, f"the drawn device misses its target by {err:.3g}{unit} (budget {budget:g}{unit}): compensation shifts the "
               "synthesis's output targets by its error")
     stop, n = "", 0
     while True:
@@ -724,8 +725,7 @@ def _compensate(j: _Judged, cur: _Candidates, val, it: comp_.Broyden, comp: comp
         if kin is None:
             stop = f"no acceptable linkage through the shifted targets, the step halved {comp_.HALVINGS} times ({refused})"
             break
-        shifts = np.degrees(p.shifts(x_new))
-        what = f"compensation {len(it.history)}: output targets shifted by [{', '.join(f'{v:+.3g}' for v in shifts)}]°"
+        what = f"compensation {len(it.history)}: {p.describe(x_new)}"
         nxt = _Candidates(kin.prb, spec, material, linkage=kin, shift=x_new)
         jj = nxt.drawn(s, variant, learnt)
         if not jj.passed:
@@ -753,7 +753,7 @@ def _compensate(j: _Judged, cur: _Candidates, val, it: comp_.Broyden, comp: comp
             record(jj, "the device meets its target; other checks fail", what)
             stop = "the device meets its target"
             break
-        record(jj, f"the device's residual at the precision points {it.history[-1]:.3g}° (target error {e:.3g}°)",
+        record(jj, f"the device's residual at the precision points {it.history[-1]:.3g} (target error {e:.3g}{unit})",
                what)
     jbest, cbest, vbest = chosen
     it.x = np.zeros(len(p.free)) if cbest.shift is None else cbest.shift
@@ -770,13 +770,16 @@ def _point_errors(p, cands: _Candidates, j: _Judged):
 
 
 def _target(v) -> tuple[float | None, float | None]:
-    """The device's error against the spec's target, and its budget (angles or µm, whichever the task has)."""
+    """The device's error against the spec's target, and its budget (angles or µm, whichever the task has;
+    a task with both, guidance: the one furthest over its budget)."""
     budget = getattr(v, "budget", {}) or {}
+    worst = (None, None)
     for key in ("target_error_deg_max", "target_error_um_max", "path_error_um_max"):
         val = getattr(v, key, None)
-        if val is not None and key in budget:
-            return float(val), float(budget[key])
-    return None, None
+        if val is not None and key in budget and budget[key] > 0:
+            if worst[0] is None or float(val) / float(budget[key]) > worst[0] / worst[1]:
+                worst = (float(val), float(budget[key]))
+    return worst
 
 
 def needed_scale(seen: list[tuple[float, float]], budget: float) -> float:
@@ -837,7 +840,10 @@ def _worse(a: _Judged, b: _Judged) -> bool:
     fa, fb = len(a.failed()), len(b.failed())
     if fa != fb:
         return fa > fb
-    key = lambda j: j.figures.get("target_error_deg_max", j.figures.get("path_error_um_max", math.inf))  # noqa: E731
+    def key(j):  # the error over its budget (a compensated device departs from its linkage on purpose)
+        e, lim = _target(j.validation) if j.validation is not None else (None, None)
+        return e / lim if e is not None and lim else math.inf
+
     return key(a) > key(b)
 
 

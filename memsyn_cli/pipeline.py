@@ -77,11 +77,29 @@ def run(spec: DesignSpec, device=None) -> Design:
         design.update(scale=out.scale, hinges=out.hinges, design_loop=out.rounds, validation=out.validation,
                       motion_scaled=out.motion_note is not None, scale_note=out.motion_note, prb=prb,
                       compensation=out.compensation, candidates=found.records, design=found.choice)
-        if out.drawn is not None and out.passed:  # never draw overlapping shapes, nor a device that misses its budget
+        drawn = out.drawn is not None and out.passed  # never draw overlapping shapes, nor a device that misses its budget
+        if drawn:
             design["layout"] = layout.to_layout(prb.scaled(out.scale), out.drawn, spec.layout)
             die = die_of(design["layout"])  # the written silicon's own bounding box (on the 1 nm grid)
             area = {"objective_value": die[0] * die[1] * 1e-6} if found.choice.objective == "area" else {}
             design["design"] = found.choice.model_copy(update={"die_um": die, **area})
+        if out.validation is not None and out.drawn is not None and spec.validation.modal:
+            from memsyn_cli.validation import modal  # the drawn device's modes about its rest state
+
+            design["modal"] = modal.of_device(prb.scaled(out.scale), out.hinges, out.drawn.bodies, spec, material)
+            checks.append(modal.mode_check(design["modal"], spec.validation.min_mode_ratio))
+        if spec.actuator.kind != "none" and out.validation is not None:  # sized from the validated load
+            from memsyn_cli import actuator  # a rotary comb drawn beside the linkage
+
+            act = actuator.attach(spec.actuator, spec, material, prb.scaled(out.scale), out.hinges, out.validation,
+                                  design.get("layout"))
+            design["actuator"] = act.record
+            design["layout"] = act.layout if drawn else None
+            checks += act.checks
+        elif spec.actuator.kind != "none":
+            checks.append(check("actuator-load", False, "the actuator is sized from the validated input load: no "
+                                "validated device to size it for (validation.enabled is false, or nothing was drawn)"))
+        if drawn:
             design["layout"] = frame.complete(design["layout"], spec, spec.name)  # etch, die, text, marks
             valid = layout.validity(design["layout"])
             checks.append(valid)
@@ -95,6 +113,10 @@ def run(spec: DesignSpec, device=None) -> Design:
                     from memsyn_cli.layout import release
 
                     checks += release.written_checks(drc.layers_of_layout(design["layout"]), spec.process)
+                if design.get("actuator") is not None:  # rotor, stators and field: separate nets on the written mask
+                    from memsyn_cli.layout import nets
+
+                    checks += nets.check_nets(design["layout"], spec.process.trench_um, spec.layout.arc_tolerance_um)
     return Design(**design, checks=checks)
 
 

@@ -198,6 +198,7 @@ def test_every_hinge_type_the_substitution_knows_is_a_variant(monkeypatch):
     from memsyn_cli.hinges import substitute
     from memsyn_cli.spec.hinge_design import HingeDesignSpec
 
+    monkeypatch.setattr(substitute, "HINGE_TYPES", ("arc",))
     assert variants(HingeDesignSpec()) == [(("sweep_deg", 220.0),), (("sweep_deg", 180.0),)]
     assert variants(HingeDesignSpec(sweep_deg=200)) == [(("sweep_deg", 200.0),)]
     monkeypatch.setattr(substitute, "HINGE_TYPES", ("arc", "multi-beam"))

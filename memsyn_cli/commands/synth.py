@@ -30,8 +30,22 @@ def summary(design, folder: Path | None) -> str:
         lines.append(f"  selected point {sel.get('name', '')} ({x:.2f}, {y:.2f}) µm: circle R {sel['radius_um']:.1f} µm "
                      f"about ({cx:.1f}, {cy:.1f}) µm")
     if design.hinges:
-        lines.append(f"  drawn at scale {design.scale:g}; {len(design.hinges)} hinges, R "
-                     f"{min(h.beam.radius_um for h in design.hinges):.1f}-{max(h.beam.radius_um for h in design.hinges):.1f} µm")
+        types = sorted({h.type for h in design.hinges})
+        lines.append(f"  drawn at scale {design.scale:g}; {len(design.hinges)} hinges ({', '.join(types)}), size "
+                     f"{min(h.size_um for h in design.hinges):.1f}-{max(h.size_um for h in design.hinges):.1f} µm "
+                     "(arc radius, leaf length)")
+    ch = design.design
+    if ch is not None and design.candidates:
+        drawn = sum(c.die_um is not None for c in design.candidates)
+        die = f"die {ch.die_um[0]:.0f} × {ch.die_um[1]:.0f} µm" if ch.die_um else "not drawn"
+        value = f", {ch.objective} {ch.objective_value:.4g} {ch.objective_unit}" if ch.objective_value is not None else ""
+        lines.append(f"  design search: {len(design.candidates)} candidate linkages judged, {drawn} drawn; "
+                     f"linkage #{ch.chosen}, {die}{value}")
+        lines.append(f"    {ch.why}")
+    if design.modal is not None:
+        m = design.modal
+        lines.append(f"  modes: mechanism {m.mechanism_mode_Hz:.4g} Hz, first parasitic "
+                     + (f"{m.parasitic_mode_Hz:.4g} Hz (× {m.parasitic_ratio:.3g})" if m.parasitic_ratio else "none"))
     if design.scale_note:
         lines.append(f"  {design.scale_note}")
     failed = [c for c in design.checks if not c.passed]
@@ -56,11 +70,16 @@ def figures(design) -> dict:
         f.update(link_um_min=min(lengths), link_um_max=max(lengths))
     if design.hinges:
         hs = design.hinges
-        f.update(hinge_radius_um_min=min(h.beam.radius_um for h in hs), hinge_radius_um_max=max(h.beam.radius_um for h in hs),
+        f.update(hinge_radius_um_min=min(h.size_um for h in hs), hinge_radius_um_max=max(h.size_um for h in hs),
                  hinge_width_um_min=min(h.beam.width_um for h in hs),
                  peak_strain_max=max(h.peak_strain_at_required for h in hs),
                  drift_um_max=max(h.drift_um for h in hs),
                  stiffness_uNum_per_rad_max=max(h.rotational_stiffness_uNum_per_rad for h in hs))
+    if design.design is not None and design.design.die_um:
+        dx, dy = design.design.die_um
+        f.update(die_x_um=dx, die_y_um=dy, die_area_mm2=dx * dy * 1e-6)
+    if design.modal is not None:
+        f.update(mechanism_mode_Hz=design.modal.mechanism_mode_Hz, parasitic_mode_ratio=design.modal.parasitic_ratio)
     if design.layout is not None:
         x0, y0, x1, y1 = design.layout.bbox_um
         f.update(layout_width_um=x1 - x0, layout_height_um=y1 - y0, layout_area_mm2=(x1 - x0) * (y1 - y0) * 1e-6)

@@ -434,6 +434,10 @@ def design_writers(design, formats, dxf_version: str = "R2010") -> Writers:
             from memsyn_cli.export import validation_plot
 
             w["validation.png"] = lambda p: validation_plot.draw(design, p)
+        from memsyn_cli.export import search_plot
+
+        if search_plot.drawable(design):
+            w["search.png"] = lambda p: search_plot.draw(design, p)
         if getattr(design, "actuator", None) is not None:
             from memsyn_cli.export import actuator_plot
 

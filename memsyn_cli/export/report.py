@@ -161,10 +161,10 @@ def _search(design) -> str:
 def _hinges(design) -> str:
     if not design.hinges:
         return "<p>No hinges.</p>"
-    rows = [[h.joint, h.beam.radius_um, h.beam.width_um, h.beam.sweep_deg, h.gap_um, h.required_range_deg,
+    rows = [[h.joint, h.type, h.size_um, h.beam.width_um, h.beam.sweep_deg, h.gap_um, h.required_range_deg,
              h.allowable_range_deg, h.peak_strain_at_required, h.peak_stress_MPa_at_required,
              h.rotational_stiffness_uNum_per_rad, h.offset_um, h.drift_um] for h in design.hinges]
-    return _table(["joint", "R (µm)", "w (µm)", "sweep (deg)", "gap (µm)", "needs ± (deg)", "allows ± (deg)",
+    return _table(["joint", "type", "R or leaf (µm)", "w (µm)", "sweep (deg)", "gap (µm)", "needs ± (deg)", "allows ± (deg)",
                    "peak strain", "peak stress (MPa)", "stiffness (µN·µm/rad)", "elastic-centre offset (µm)",
                    "pole drift (µm)"], rows)
 

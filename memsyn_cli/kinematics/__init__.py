@@ -52,15 +52,20 @@ def method_module(name: str):
     return importlib.import_module(METHODS[name])
 
 
-def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
-    """Run the spec's method. It applies when it knows the mechanism's kind or its topology's
+def _module_for(topology, mechanism, synthesis):
+    """The spec's method module. It applies when it knows the mechanism's kind or its topology's
     (a `chain` that is the four-bar gets the four-bar methods)."""
     applies = lambda m: bool({mechanism.kind, topology.kind} & set(method_module(m).MECHANISMS))  # noqa: E731
     if not applies(synthesis.method):
         avail = sorted(m for m in METHODS if applies(m))
         raise InputError(f"method {synthesis.method!r} does not apply to mechanism {topology.kind!r}; "
                          f"available for it: {', '.join(avail) or 'none yet'}", "synthesis.method")
-    result = method_module(synthesis.method).synthesize(topology, mechanism, synthesis)
+    return method_module(synthesis.method)
+
+
+def synthesize(topology, mechanism, synthesis) -> KinematicsResult:
+    """Run the spec's method: its best linkage."""
+    result = _module_for(topology, mechanism, synthesis).synthesize(topology, mechanism, synthesis)
     from memsyn_cli.kinematics import degeneracy
 
     degeneracy.check(result, synthesis)  # singular data "solve" too: refuse absurd linkages as bad input
@@ -71,14 +76,14 @@ def candidates(topology, mechanism, synthesis) -> list[KinematicsResult]:
     """Every linkage the spec leaves free, ranked best first by cheap linkage measures (the design
     search, memsyn_cli.design_loop, draws and validates the best few). A method without a
     `candidates` function offers its one synthesis. Each candidate's report may carry `candidate`:
-    {"rank", "freedoms": {...}, "measures": {...}} (what was chosen freely, and how it ranked)."""
-    first = synthesize(topology, mechanism, synthesis)
-    module = method_module(synthesis.method)
-    if not hasattr(module, "candidates") or first.prb is None:
-        return [first]
+    {"rank", "freedoms": {...}, "measures": {...}} (what was chosen freely, and how it ranked).
+    The search runs once: `synthesize` is not called first (for a searched spec it is the search)."""
+    module = _module_for(topology, mechanism, synthesis)
+    if not hasattr(module, "candidates"):
+        return [synthesize(topology, mechanism, synthesis)]
     from memsyn_cli.kinematics import degeneracy
 
     out = module.candidates(topology, mechanism, synthesis)
     for c in out:
         degeneracy.check(c, synthesis)
-    return out or [first]
+    return out or [synthesize(topology, mechanism, synthesis)]

@@ -86,6 +86,10 @@ class Problem:
         d[self.free] = x
         return d
 
+    def describe(self, x: np.ndarray) -> str:
+        """The shifts in words, for the loop's record."""
+        return f"output targets shifted by [{', '.join(f'{v:+.3g}' for v in np.degrees(self.shifts(x)))}]°"
+
 
 def problem(spec, kinematics: dict, prb) -> Problem | None:
     """The compensation problem of a Freudenstein synthesis, or None for any other method."""

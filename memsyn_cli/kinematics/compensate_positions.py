@@ -92,6 +92,12 @@ class PoseProblem:
         d[self.free] = x
         return d
 
+    def describe(self, x: np.ndarray) -> str:
+        """The shifts in words, for the loop's record: the largest target move in position (and angle)."""
+        d = self.shifted(x) - self.targets
+        text = f"targets moved by up to {float(np.max(np.hypot(d[:, 0], d[:, 1]))):.3g} µm"
+        return text + (f" and {float(np.degrees(np.max(np.abs(d[:, 2])))):.3g}°" if self.dims == 3 else "")
+
     def shifted(self, x: np.ndarray) -> np.ndarray:
         """The targets the synthesis goes through: positions in µm, angles in rad."""
         d = self.shifts(x).reshape(self.targets.shape).copy()

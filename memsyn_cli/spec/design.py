@@ -10,6 +10,7 @@ from memsyn_cli.layout.layers import DEFAULT_LAYERS, REQUIRED_LAYERS
 from memsyn_cli.spec.base import Name, Positive, Strict
 from memsyn_cli.spec.material import MaterialSpec, ProcessSpec
 from memsyn_cli.spec.mechanism import Mechanism
+from memsyn_cli.spec.actuator import ActuatorSpec
 from memsyn_cli.spec.hinge_design import HingeDesignSpec
 from memsyn_cli.spec.methods import Synthesis
 from memsyn_cli.spec.validation import ValidationSpec
@@ -23,7 +24,7 @@ class LayerSpec(Strict):
 
 def _default_layers() -> dict[str, LayerSpec]:
     """The default map (memsyn_cli.layout.layers): device 1/0, anchor 2/0, etch 3/0 (the printing
-    layer), release 4/0, marker 10/0, drc 11/0, die 20/0, text 21/0. A spec's `layout.layers`
+    layer), release 4/0, marker 10/0, drc 11/0, die 20/0, text 21/0, actuator 30/0, pad 31/0. A spec's `layout.layers`
     replaces it whole; a default layer left out of it is not drawn."""
     return {name: LayerSpec(layer=i.layer, datatype=i.datatype) for name, i in DEFAULT_LAYERS.items()}
 
@@ -87,6 +88,7 @@ class DesignSpec(Strict):
     layout: LayoutSpec = LayoutSpec()  # scale, link width, arc tolerance and the layer map
     validation: ValidationSpec = ValidationSpec()  # kinetostatic validation of the drawn device
     design: DesignSearchSpec = DesignSearchSpec()  # the design search's objective and ceilings
+    actuator: ActuatorSpec = ActuatorSpec()  # what drives the input link (kind none: nothing, as before)
     sweep: SweepSpec | None = None  # variants over spec fields, each its own design (memsyn_cli/sweep.py, docs/ci.md)
 
     @model_validator(mode="after")

@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
+from memsyn_cli.spec.base import Strict
 from memsyn_cli.validation import frame as fr
 
 SILICON_DENSITY_KG_M3 = 2329.0  # single-crystal silicon at room temperature (Hull, Properties of Crystalline Silicon, 1999)
@@ -167,8 +168,7 @@ def modes(device: fr.Device, rigid: dict[int, Rigid], density: float = SILICON_D
 MECHANISM_SHARE = 0.5  # a mode whose body motion lies this much in the PRB motion's span is a mechanism mode
 
 
-@dataclass(frozen=True)
-class DeviceModes:
+class DeviceModes(Strict):
     """design.json `modal`: the drawn device's first in-plane modes and what they are."""
 
     frequencies_Hz: list[float]
@@ -225,7 +225,21 @@ def device_modes(model, polygons: dict, depth_um: float, *, inputs: tuple[str, .
             Keff += h.rotational_stiffness_uNum_per_rad * dth * dth
         Ieff = float(d @ Mb @ d)
         fr_ = math.sqrt(Keff / Ieff) / (2 * math.pi) if Ieff > 0 else None
-    return DeviceModes(f, kinds, share, fm, fp, (fp / fm) if fp else None, Keff, Ieff, fr_)
+    return DeviceModes(frequencies_Hz=f, kinds=kinds, mechanism_share=share, mechanism_mode_Hz=fm,
+                       parasitic_mode_Hz=fp, parasitic_ratio=(fp / fm) if fp else None,
+                       effective_stiffness=None if Keff is None else float(Keff), effective_inertia=Ieff,
+                       rayleigh_Hz=fr_)
+
+
+def mode_check(dm: DeviceModes, min_ratio: float):
+    """`modal-ratio`: the first parasitic mode at least min_ratio × the mechanism mode (validation.min_mode_ratio)."""
+    from memsyn_cli.checks import check
+
+    r = dm.parasitic_ratio
+    text = (f"mechanism mode {dm.mechanism_mode_Hz:.4g} Hz, first parasitic mode "
+            + (f"{dm.parasitic_mode_Hz:.4g} Hz: ratio {r:.3g}" if r is not None else "none among the first modes")
+            + f" (at least {min_ratio:g}, validation.min_mode_ratio)")
+    return check("modal-ratio", r is None or r >= min_ratio, text)
 
 
 def link_polygons(layout) -> dict:
@@ -238,3 +252,13 @@ def link_polygons(layout) -> dict:
         if p.tag.startswith("link:"):
             parts.setdefault(p.tag[len("link:"):], []).append(Polygon(p.exterior, p.holes))
     return {n: shapely.union_all(ps) for n, ps in parts.items()}
+
+
+def of_device(prb_drawn, hinges, bodies: dict, spec, material) -> DeviceModes:
+    """The modes of the device drawn from linkage `prb_drawn` (drawn frame) with `hinges`, its links' rigid
+    bodies as drawn (build.Drawn.bodies), on the spec's process and validation mesh."""
+    from memsyn_cli.validation import analysis as an
+
+    r = an.roles(prb_drawn, spec.synthesis.method)
+    model = an.build(prb_drawn, hinges, material, spec.process.depth_um, spec.validation, r)
+    return device_modes(model, bodies, spec.process.depth_um, inputs=r.inputs)
