@@ -422,12 +422,14 @@ def coupler_arm(prb) -> dict:
 
 
 def candidates(topology, mechanism, synthesis) -> list[KinematicsResult]:
-    """Every real point the cubic offers at the chosen crank angle as B: each real Burmester point (a circle
+    """Where the spec leaves B free (no `select`), every real point the cubic offers at the chosen crank angle as B: each real Burmester point (a circle
     with fourth-order contact) and the Ball point (a line with fourth-order contact), ranked by B's distance
     from the linkage (the coupler's midpoint: the shortest rigid arm)."""
     from memsyn_cli.spec.methods.burmester_infinitesimal import SelectSpec
 
     first = synthesize(topology, mechanism, synthesis)
+    if synthesis.select is not None:  # the spec chose B: nothing left free to search
+        return [first]
     rep = first.report
     ang = rep["crank_angle_deg"]
     choices = [{"index": i} for i in range(len(rep["burmester_points"]))]
