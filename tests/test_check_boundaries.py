@@ -1,0 +1,256 @@
+"""Every design check at its boundary (issue 21 item 10): an input at 0.95x of the check's limit fails it,
+one at 1.05x passes (89° and 90° for the corner rule, 4000 and 4001 vertices for the GDS boundary). Each
+test goes red when its check is forced to pass or its limit is moved (a survivor of the mutation audit):
+the limits are the checks' own constants and rules, the inputs are built here by hand, so that what
+decides pass or fail is the geometry at the limit and nothing else.
+
+DRC rules on hand-drawn polygons (memsyn_cli.layout.drc.check); the drawing's own checks
+(memsyn_cli.layout.build: trench-clearance, min-line, hinge-fit, link-body) on hand-made bodies or on
+a synthesised four-bar whose hinges are changed; the hinge checks (memsyn_cli.hinges.substitute.checks)
+and the transmission angle (memsyn_cli.kinematics.checks) on that design's hinges and analysis with one
+field moved across the limit.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+import shapely
+import yaml
+from shapely.geometry import Polygon, box
+
+from memsyn_cli.layout import drc
+from tests.common import fourbar_spec
+
+# limits of distinct sizes, so that a rule cannot pass for another rule's limit
+RULES = drc.Rules(min_line_um=2.0, min_trench_um=4.0, grace_um=1e-3, depth_um=20.0, max_aspect=10.0,
+                  min_area_um2=100.0, min_hole_um2=64.0)
+BELOW, ABOVE = 0.95, 1.05
+
+
+def _item(p: Polygon):
+    p = shapely.geometry.polygon.orient(p)
+    return np.asarray(p.exterior.coords)[:-1], [np.asarray(r.coords)[:-1] for r in p.interiors], ""
+
+
+def _hits(rule: str, *polys, rules=RULES) -> list:
+    return [v for v in drc.check({"device": [_item(p) for p in polys]}, rules, None).violations if v.rule == rule]
+
+
+# ---------------------------------------------------------------- DRC (memsyn_cli/layout/drc.py)
+
+@pytest.mark.parametrize("f", [BELOW, ABOVE])
+def test_drc_space_at_its_limit(f):
+    """Two bodies a trench of f x min_trench apart: a space violation below the limit, none above it."""
+    gap = f * RULES.min_trench_um
+    hits = _hits("space", box(0, 0, 50, 30), box(50 + gap, 0, 100, 30))
+    assert bool(hits) == (f < 1)
+    if hits:
+        assert hits[0].value == pytest.approx(gap) and hits[0].limit == RULES.min_trench_um
+
+
+@pytest.mark.parametrize("f", [BELOW, ABOVE])
+def test_drc_min_area_at_its_limit(f):
+    """A square body of f x min_area (its side well over the minimum line: only the area rule decides)."""
+    side = math.sqrt(f * RULES.min_area_um2)
+    hits = _hits("min-area", box(0, 0, side, side))
+    assert bool(hits) == (f < 1)
+    if hits:
+        assert hits[0].value == pytest.approx(f * RULES.min_area_um2)
+
+
+@pytest.mark.parametrize("f", [BELOW, ABOVE])
+def test_drc_min_hole_at_its_limit(f):
+    """A square hole of f x min_hole in a plate (its side well over the minimum trench)."""
+    side = math.sqrt(f * RULES.min_hole_um2)
+    plate = box(-40, -40, 40, 40).difference(box(0, 0, side, side))
+    hits = _hits("min-hole", plate)
+    assert bool(hits) == (f < 1)
+    if hits:
+        assert hits[0].value == pytest.approx(f * RULES.min_hole_um2)
+
+
+def _parallelogram(angle_deg: float, side: float = 100.0) -> Polygon:
+    a = math.radians(angle_deg)
+    return Polygon([(0, 0), (side, 0), (side + side * math.cos(a), side * math.sin(a)),
+                    (side * math.cos(a), side * math.sin(a))])
+
+
+def test_drc_acute_angle_89_fails_90_passes():
+    """A parallelogram of 89° (and 91°) corners has two acute silicon corners, a rectangle's 90° corners are
+    none; cut out of a plate as a hole, its two 89° corners are acute trench corners."""
+    hits = _hits("acute-angle", _parallelogram(89.0))
+    assert len(hits) == 2 and all(v.value == pytest.approx(89.0) and v.detail == "silicon corner" for v in hits)
+    assert not _hits("acute-angle", _parallelogram(90.0))
+    holed = box(-300, -300, 400, 400).difference(_parallelogram(89.0))
+    trench = _hits("acute-angle", holed)
+    assert len(trench) == 2 and all(v.detail == "trench corner" for v in trench)
+
+
+def _ngon(n: int, radius: float = 5000.0) -> Polygon:
+    t = 2 * math.pi * np.arange(n) / n
+    return Polygon(np.c_[radius * np.cos(t), radius * np.sin(t)])
+
+
+def test_drc_vertices_4000_passes_4001_fails():
+    """A GDS boundary may hold 4000 vertices (drc.MAX_VERTICES), not one more."""
+    assert drc.MAX_VERTICES == 4000
+    assert not _hits("vertices", _ngon(4000))
+    hits = _hits("vertices", _ngon(4001))
+    assert len(hits) == 1 and hits[0].value == 4001 and hits[0].limit == 4000
+
+
+# ---------------------------------------------------------------- the drawing (memsyn_cli/layout/build.py)
+
+G, TOL, W = 5.0, 0.05, 3.0  # trench, arc tolerance, minimum line of the hand-made bodies
+
+
+@pytest.mark.parametrize("f", [BELOW, ABOVE])
+def test_trench_clearance_at_its_limit(f):
+    """Two bodies f x (trench - 2 tol) apart: `_clearance` allows each polygonised arc its chord tolerance."""
+    from memsyn_cli.layout.build import _clearance
+
+    limit = G - 2 * TOL
+    (c,) = _clearance({"a": box(0, 0, 40, 40), "b": box(40 + f * limit, 0, 80, 40)}, {}, {}, G, TOL)
+    assert c.name == "trench-clearance" and c.passed == (f > 1)
+    assert f"{f * limit:.2f} µm (a–b)" in c.detail
+
+
+@pytest.mark.parametrize("f", [BELOW, ABOVE])
+def test_min_line_at_its_limit(f):
+    """Two pads joined by a neck f x (the minimum line less the chord tolerance and 1 nm on either side,
+    4 tol + 2 nm) wide: below it the neck does not survive erosion by half of that."""
+    from memsyn_cli.layout.build import _min_line
+
+    neck = f * (W - 4 * TOL - 2e-3)
+    body = shapely.union_all([box(0, 0, 30, 30), box(30, 15 - neck / 2, 80, 15 + neck / 2), box(80, 0, 110, 30)])
+    c = _min_line({"link": body}, {}, W, TOL)
+    assert c.name == "min-line" and c.passed == (f > 1)
+    assert ("link" in c.detail) == (f < 1)
+
+
+@pytest.fixture(scope="module")
+def fourbar():
+    """The plain four-bar function generator (tests/common.py), synthesised once, validation off."""
+    from memsyn_cli import api
+    from memsyn_cli.mechanics.materials import resolve
+
+    design = api.synthesize(yaml.safe_load(fourbar_spec("boundaries")))
+    spec = api.spec_from_dict(design.spec)
+    assert design.scale == 1.0 and all(c.passed for c in design.checks)
+    return design, spec, resolve(spec.material)
+
+
+def _draw(prb, hinges, spec):
+    from memsyn_cli.layout import build
+
+    p = spec.process
+    return build.draw(prb, hinges, spec.layout.arc_tolerance_um, p.trench_um, p.min_line_um, p)
+
+
+def _profiles_collide(h, rotation_deg: float, tol: float) -> bool:
+    """Independently of the defects `geometry.build` lists: do the pin and the concave profile drawn for
+    ±rotation overlap when the socket link is turned by ±rotation about the joint?"""
+    import shapely.affinity
+
+    from memsyn_cli.hinges import geometry
+
+    p = geometry.build(h, math.radians(rotation_deg), tol)
+    return any(shapely.affinity.rotate(p.socket_side, s * rotation_deg, origin=h.joint_xy_um).intersection(p.pin_side).area
+               > 1e-6 for s in (1, -1))
+
+
+@pytest.fixture(scope="module")
+def largest_rotation(fourbar):
+    """The first hinge's largest rotation before its profiles collide, by bisection on the drawn parts,
+    between its own required rotation and (a degree short of) the one at which the concave profile's
+    window about the pin arm closes, π - asin((arm_half + g)/(rp + g)), arm_half = min(rp, pad)/2
+    (memsyn_cli.hinges.geometry.build)."""
+    design, spec, _ = fourbar
+    h, tol = design.hinges[0], spec.layout.arc_tolerance_um
+    arm_half = min(h.pin_radius_um, h.pad_width_um) / 2
+    closed = 180.0 - math.degrees(math.asin((arm_half + h.gap_um) / (h.pin_radius_um + h.gap_um)))
+    lo, hi = h.required_range_deg, closed - 1.0
+    assert not _profiles_collide(h, lo, tol) and _profiles_collide(h, hi, tol)
+    while hi - lo > 0.05:
+        mid = (lo + hi) / 2
+        lo, hi = (lo, mid) if _profiles_collide(h, mid, tol) else (mid, hi)
+    return lo
+
+
+@pytest.mark.parametrize("f", [BELOW, ABOVE])
+def test_hinge_fit_at_the_largest_rotation_its_profiles_allow(f, fourbar, largest_rotation):
+    """The first hinge asked to turn f x the largest rotation its pin and concave profile allow: the
+    drawing's hinge-fit check fails above it (naming the collision), passes below, the others unchanged."""
+    design, spec, _ = fourbar
+    h = design.hinges[0]
+    moved = h.model_copy(update={"required_range_deg": f * largest_rotation})
+    fits = {c.location: c for c in _draw(design.prb, [moved, *design.hinges[1:]], spec).checks if c.name == "hinge-fit"}
+    assert set(fits) == {x.joint for x in design.hinges}
+    assert fits[h.joint].passed == (f < 1), fits[h.joint].detail
+    assert all(fits[x.joint].passed for x in design.hinges[1:])
+    if f > 1:
+        assert "collide" in fits[h.joint].detail
+
+
+def test_link_body_fails_when_the_trenches_cut_a_link(fourbar):
+    """The same hinges (sized scale-free) on the four-bar drawn at half size: the 150 µm input link is
+    shorter than the trenches around its two hinges leave room for, and only it is cut; at full size
+    no link is. The body kept is its largest piece."""
+    from memsyn_cli.hinges import substitute
+    from shapely.geometry import MultiPolygon
+
+    design, spec, mat = fourbar
+    sizes = substitute.size(design.prb, mat, spec.process, spec.hinges, spec.layout)
+    for scale, cut in ((1.0, set()), (0.5, {"input"})):
+        prb = design.prb.scaled(scale)
+        drawn = _draw(prb, substitute.place(prb, sizes, mat, spec.process), spec)
+        failed = [c for c in drawn.checks if c.name == "link-body"]
+        assert {c.location for c in failed} == cut and not any(c.passed for c in failed)
+        assert all(not isinstance(b, MultiPolygon) for b in drawn.bodies.values())
+
+
+# ---------------------------------------------------------------- the hinges (memsyn_cli/hinges/substitute.py)
+
+def _hinge_check(fourbar, name, **update):
+    from memsyn_cli.hinges import substitute
+
+    design, spec, mat = fourbar
+    hinges = [design.hinges[0].model_copy(update=update), *design.hinges[1:]]
+    got = [c for c in substitute.checks(hinges, mat, design.prb, spec.hinges) if c.name == name]
+    assert len(got) == len(hinges) and all(c.passed for c in got[1:])
+    return got[0]
+
+
+@pytest.mark.parametrize("f", [BELOW, ABOVE])
+def test_hinge_elastic_centre_at_its_tolerance(f, fourbar):
+    from memsyn_cli.hinges.substitute import CENTRE_TOL_UM
+
+    c = _hinge_check(fourbar, "hinge-elastic-centre", offset_um=f * CENTRE_TOL_UM)
+    assert c.passed == (f < 1) and c.location == fourbar[0].hinges[0].joint
+
+
+@pytest.mark.parametrize("f", [BELOW, ABOVE])
+def test_hinge_range_at_the_strain_limit(f, fourbar):
+    """The joint asked to turn f x the rotation its beam allows at the material's strain limit."""
+    h = fourbar[0].hinges[0]
+    c = _hinge_check(fourbar, "hinge-range", required_range_deg=f * h.allowable_range_deg)
+    assert c.passed == (f < 1)
+
+
+# ---------------------------------------------------------------- kinematics (memsyn_cli/kinematics/analysis.py)
+
+@pytest.mark.parametrize("f", [BELOW, ABOVE])
+def test_transmission_angle_at_its_limit(f):
+    from memsyn_cli.kinematics.analysis import Analysis, checks
+
+    an = Analysis(lengths={}, grashof_class="crank-rocker", input_full_rotation=True, input_limits_deg=[None, None],
+                  branches=["open"], circuits=[0], direction=1, circuit_defect=False, branch_defect=False,
+                  order_defect=False, tracked=True, tracking_error_um=0.0, transmission_min_deg=f * 40.0,
+                  joint_rotation_deg={}, input_swing_deg=None)
+    (c,) = [c for c in checks(an, min_transmission_deg=40.0) if c.name == "transmission-angle"]
+    assert c.passed == (f > 1)
+    assert all(c.passed for c in checks(an, 40.0) if c.name != "transmission-angle")
