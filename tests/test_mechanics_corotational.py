@@ -182,3 +182,105 @@ def test_polyline_corner_couple_matches_exact():
         errs.append(np.hypot(*(tip[:2] - ex.displacement[0])))
         assert tip[2] == pytest.approx(ex.rotation[0], rel=5e-3)
     assert errs[1] < 0.05 and errs[0] / errs[1] > 3.0
+
+
+# ---------------------------------------------------------------- the fused solver at the size it is used (issue 21 item 13)
+
+def _independent_forces(P, X, EI, EA, GA):
+    """The internal force vector of a chain, written element by element from the module docstring's
+    B-matrix form (f = Bᵀ(N, M1, M2), B = [r; e3 - z/l; e6 - z/l]) in plain Python floats: independent
+    of the solver's complex-number, vectorised writing. P: (n+1, 3) current x, y, θ; X: reference."""
+    n = len(X) - 1
+    f = [0.0] * (3 * (n + 1))
+    for k in range(n):
+        l0 = math.hypot(X[k + 1][0] - X[k][0], X[k + 1][1] - X[k][1])
+        b0 = math.atan2(X[k + 1][1] - X[k][1], X[k + 1][0] - X[k][0])
+        dx, dy = P[k + 1][0] - P[k][0], P[k + 1][1] - P[k][1]
+        l = math.hypot(dx, dy)
+        c, s = dx / l, dy / l
+        tm = 0.5 * (P[k][2] + P[k + 1][2])
+        alpha = tm + math.remainder(math.atan2(dy, dx) - b0 - tm, 2 * math.pi)
+        phi = 0.0 if math.isinf(GA[k]) else 12.0 * EI[k] / (GA[k] * l0 * l0)
+        kb = EI[k] / (l0 * (1.0 + phi))
+        t1, t2 = P[k][2] - alpha, P[k + 1][2] - alpha
+        M1 = kb * ((4 + phi) * t1 + (2 - phi) * t2)
+        M2 = kb * ((2 - phi) * t1 + (4 + phi) * t2)
+        N = EA[k] * (l - l0) / l0
+        r = (-c, -s, 0.0, c, s, 0.0)
+        z = (s, -c, 0.0, -s, c, 0.0)
+        for i in range(6):
+            f[3 * k + i] += N * r[i] + M1 * ((i == 2) - z[i] / l) + M2 * ((i == 5) - z[i] / l)
+    return np.array(f[3:])
+
+
+def _independent_tip(m, wrench, steps=10):
+    """The chain's equilibrium under the independent forces: Newton with a central-difference Jacobian
+    (dense, numpy.linalg.solve: neither our tangent nor our banded solve) by load continuation from the
+    last converged state, to a correction below 1e-13 µm: the tip (Δx, Δy, Δθ)."""
+    X, n = m.X.tolist(), m.elements
+    F = np.zeros(3 * n)
+    F[-3:] = wrench
+
+    def R(v):
+        P = [[X[0][0], X[0][1], 0.0]] + [[X[k + 1][0] + v[3 * k], X[k + 1][1] + v[3 * k + 1], v[3 * k + 2]]
+                                         for k in range(n)]
+        return lam * F - _independent_forces(P, X, m.EI, m.EA, m.GA)
+
+    u, h = np.zeros(3 * n), np.tile([1e-5, 1e-5, 1e-7], n)
+    for lam in np.arange(1, steps + 1) / steps:
+        for _ in range(40):
+            J = np.empty((3 * n, 3 * n))
+            for j in range(3 * n):
+                e = np.zeros(3 * n)
+                e[j] = h[j]
+                J[:, j] = (R(u + e) - R(u - e)) / (2 * h[j])
+            du = np.linalg.solve(J, -R(u))
+            u = u + du
+            if np.abs(du).max() <= 1e-13:
+                break
+        else:
+            raise AssertionError("the reference did not converge")
+    return u[-3:]
+
+
+@pytest.mark.parametrize("wrench", [(0.0, 0.0, 1.0e5), (20.0, -50.0, 1.0e5), (-300.0, 150.0, -4.0e4)])
+def test_16_element_tip_equals_an_independent_solution(wrench):
+    """The seed's semicircular hinge meshed as the validation meshes every beam (16 elements), under a couple
+    and two wrenches: the fused solver's tip equals the equilibrium of the independently written element
+    law found by MINPACK, to 1e-9 µm (and 1e-11 rad)."""
+    b = B.arc((0.0, 0.0), 100.0, -90.0, 180.0, 5.0, D, MAT)
+    m = cr.mesh(b, 16)
+    res = cr.solve(m, wrench, steps=10)
+    assert res.converged
+    ref = _independent_tip(m, wrench)
+    tip = res.steps[-1].tip
+    assert np.abs(tip[:2] - ref[:2]).max() <= 1e-9, (tip, ref)
+    assert abs(tip[2] - ref[2]) <= 1e-11
+    assert np.abs(tip[:2]).max() > 1.0  # a large deflection, not the linear range
+
+
+def test_element_law_of_the_frame_matches_the_independent_forces():
+    """`Elements.evaluate_pairs` (what memsyn_cli.validation.frame assembles) gives the same end forces as the
+    independent writing, and `Elements.tangent` is their derivative (central differences), at a random
+    large-rotation state of a sheared mesh, rotations past π included."""
+    b = B.arc((0, 0), 100.0, -90, 200, 5.0, D, MAT)
+    m = cr.mesh(b, 8, shear=True)
+    rng = np.random.default_rng(7)
+    U = np.r_[np.zeros((1, 3)), rng.normal(size=(8, 3)) * [4.0, 4.0, 2.5]]
+    el = cr.Elements(m)
+    P = m.X + U[:, :2]
+    st = el.evaluate_pairs(P[:-1], P[1:], U[:-1, 2], U[1:, 2])
+    f = np.zeros(3 * 9)
+    for k in range(8):
+        f[3 * k:3 * k + 6] += st.fe[k]
+    ref = _independent_forces(np.c_[P, U[:, 2]].tolist(), m.X.tolist(), m.EI, m.EA, m.GA)
+    assert np.abs(f[3:] - ref).max() <= 1e-9 * np.abs(ref).max()
+    Ke, h = el.tangent(st), 1e-6
+    for k in (0, 5):
+        for j in range(6):
+            d = np.zeros((8, 6))
+            d[k, j] = h  # element k's end dofs (xa, ya, θa, xb, yb, θb) alone
+            ends = lambda s: el.evaluate_pairs(P[:-1] + s * d[:, :2], P[1:] + s * d[:, 3:5], U[:-1, 2] + s * d[:, 2],  # noqa: E731
+                                                U[1:, 2] + s * d[:, 5]).fe[k]
+            fd = (ends(1) - ends(-1)) / (2 * h)
+            assert np.abs(Ke[k][:, j] - fd).max() <= 1e-6 * np.abs(Ke[k]).max()

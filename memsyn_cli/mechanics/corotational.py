@@ -21,6 +21,7 @@ The banded tangent (half-bandwidth 5) is solved by LAPACK gbsv with BLAS pinned 
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -116,46 +117,111 @@ class Result:
         return float(np.max(np.abs(st.N) / (d * w) + 6.0 * np.maximum(np.abs(st.M1), np.abs(st.M2)) / (d * w**2)))
 
 
-def _wrap(a):
-    return (a + np.pi) % (2 * np.pi) - np.pi
+@functools.lru_cache(maxsize=32)
+def _band_index(n: int) -> np.ndarray:
+    """Where each entry of the (n, 6, 6) element tangents of a clamped chain of n elements goes in
+    gbsv's band layout with room for the fill-in, ab[2 kl + ku + i - j, j], kl = ku = 5, flattened;
+    the entries of the clamped node go to one extra bin, dropped after the sum."""
+    ndof = 3 * n
+    gl = (3 * np.arange(n)[:, None] + np.arange(6)[None, :]) - 3  # free dof index per element dof
+    ii, jj = np.meshgrid(np.arange(6), np.arange(6), indexing="ij")
+    rows, cols = gl[:, ii], gl[:, jj]
+    keep = ((rows >= 0) & (cols >= 0)).ravel()
+    idx = np.where(keep, ((10 + rows - cols) * ndof + cols).ravel(), 16 * ndof)
+    idx.flags.writeable = False
+    return idx
 
 
 class _Model:
-    """Element kinematics and banded assembly for one mesh (built once per solve).
+    """A clamped chain's element law, residual and banded tangent, fused (built once per solve).
 
-    The element loop is vectorised: each Newton iteration evaluates every element's force
-    vector and tangent with a fixed, small number of array operations (no per-element Python).
+    At the sizes the validation uses (16 elements per beam) the solve is bound by the number of
+    NumPy calls per Newton iteration, not by arithmetic. So the state, the load and the residual
+    live in buffers of this object, every slice of them made once here, and the state is kept as
+    the nodes' current positions and rotations P = (x, y, θ) (the chords are one subtraction).
+    The element law is written in complex numbers: a chord dz = dx + i dy gives its length,
+    direction e = dz/|dz| and rotation in one call each, and the end forces are f = (i q - N) e.
+    With φ the chord's rotation relative to the mean of its nodes' rotations, θ̄1,2 = ∓Δθ/2 - φ,
+    so M1,2 = ∓(k11 - k12) Δθ/2 - (k11 + k12) φ (one (2, E) product) and q = (M1 + M2)/l =
+    -2 (k11 + k12) φ/l. The tangent's translational block is one complex product (see `band`), put
+    into the band by one small matrix product and one bincount.
     """
 
     def __init__(self, m: Mesh):
         self.m = m
         n = m.elements
-        self.el = Elements(m)
+        self.el = el = Elements(m)
         self.ndof = 3 * n  # node 0 clamped
-        gl = (3 * np.arange(n)[:, None] + np.arange(6)[None, :]) - 3  # free dof index per element dof
-        ii, jj = np.meshgrid(np.arange(6), np.arange(6), indexing="ij")
-        rows, cols = gl[:, ii], gl[:, jj]
-        keep = ((rows >= 0) & (cols >= 0)).ravel()
-        # gbsv's band layout with room for the fill-in: ab[2 kl + ku + i - j, j], kl = ku = 5;
-        # entries of the clamped node go to one extra bin, dropped after the sum
-        self.kidx = np.where(keep, ((10 + rows - cols) * self.ndof + cols).ravel(), 16 * self.ndof)
+        self.X3 = np.zeros((n + 1, 3))
+        self.X3[:, :2] = m.X
+        self.kidx = _band_index(n)
+        self.band0 = self._scatter(el.kconst)  # the rotational block: constant
+        kd2 = 0.5 * (el.k11 - el.k12)
+        self.kd2s, self.ikq = np.stack([-kd2, kd2]), -2j * el.ksum
+        Lc = float(np.sum(el.l0))  # the length scale of the tolerances (moments as forces at Lc)
+        self.scale = np.tile([1.0, 1.0, 1.0 / Lc], n)
+        self.dscale = np.tile([1.0 / Lc, 1.0 / Lc, 1.0], n)
+        self.P = P = self.X3.copy()
+        self.R, self.F = np.empty(3 * n), np.zeros(3 * n)
+        R3, F3 = self.R.reshape(n, 3), self.F.reshape(n, 3)
+        self.views = (P[1:, :2], P[:-1, :2], P[:-1, 2], P[1:, 2], R3[:, :2], R3[:-1, :2], R3[:, 2], R3[:-1, 2],
+                      F3[:, :2], F3[:, 2])
+        self.d = np.empty((n, 2))
+        self.dz = self.d.view(complex)[:, 0]  # the chords, as complex numbers (a view of d)
+        self.Z = np.zeros((n, 3), complex)  # per element: A, w, κ e (see band)
+        self.Zf = self.Z.view(float)  # (n, 6): A, 0, Re w, Im w, κ c, κ s
+        self.pos = np.full(n + 1, m.X[0, 0] + 1j * m.X[0, 1])  # the predictor's nodes (node 0 fixed)
+
+    def chords(self, P: np.ndarray) -> np.ndarray:
+        """The chords of the elements at state P, as complex numbers."""
+        return (P[1:, :2] - P[:-1, :2]).view(complex)[:, 0]
+
+    def _scatter(self, Ke: np.ndarray) -> np.ndarray:
+        return np.bincount(self.kidx, Ke.ravel(), minlength=16 * self.ndof + 1)[:-1].reshape(16, self.ndof)
+
+    def residual(self) -> None:
+        """self.R = self.F - f_int(self.P) over the free dofs; keeps the element state for `band`."""
+        el, dz = self.el, self.dz
+        pb, pa, ta, tb, Rf, Rf0, Rm, Rm0, Ff, Fm = self.views
+        np.subtract(pb, pa, out=self.d)
+        self.l = l = np.abs(dz)
+        self.e = e = dz / l
+        # φ = β - β0 - (θa + θb)/2 on (-π, π]: the chord angle on the branch nearest the mean nodal
+        # rotation, so that a rotation of any size is unambiguous without history
+        w = dz * el.e0c * np.exp((ta + tb) * -0.5j)
+        phi = np.arctan2(w.imag, w.real)
+        self.M = M = self.kd2s * (tb - ta)
+        M -= el.ksum * phi
+        self.N = N = el.ka * (l - el.l0)
+        g = self.ikq * phi / l - N  # i q - N
+        self.q = g.imag
+        fv = (g * e).view(float).reshape(-1, 2)  # end forces at the start node, global axes
+        np.add(Ff, fv, out=Rf)  # node k + 1 ends element k (end force -f_k) ...
+        Rf0 -= fv[1:]  # ... and starts element k + 1
+        np.subtract(Fm, M[1], out=Rm)
+        Rm0 -= M[0, 1:]
+
+    def band(self) -> np.ndarray:
+        """The consistent tangent at the last `residual`, banded for gbsv (16 rows).
+
+        Its translational block T = ka e eᵀ + β p pᵀ - (q/l)(e pᵀ + p eᵀ) (Elements.tangent) is, with
+        e² = cos 2β + i sin 2β, A = (ka + β)/2 and w = ((ka - β)/2 + i q/l) e²:
+        T_xx = A + Re w, T_yy = A - Re w, T_xy = Im w; the rotation couplings are ±κ p."""
+        el, l, e, Z = self.el, self.l, self.e, self.Z
+        kap = el.ksum / l
+        A = el.ka_half + (kap + 0.5 * self.N) / l
+        Z[:, 0] = A
+        np.multiply((el.ka - A) + 1j * (self.q / l), e * e, out=Z[:, 1])
+        np.multiply(kap, e, out=Z[:, 2])
+        return self._scatter(self.Zf @ _KE_LINEAR) + self.band0
 
     def forces(self, U: np.ndarray, tangent: bool):
-        """Internal force vector (free dofs) and, if asked, the banded tangent (gbsv layout, 16 rows),
-        at nodal state U (n+1, 3)."""
-        st = self.el.evaluate(self.m.X, U)
-        f = self.assemble_force(st)
-        return f, st.N, (st.M1, st.M2), self.band(st) if tangent else None
-
-    def assemble_force(self, st: "ElementState") -> np.ndarray:
-        F = np.zeros((len(st.fe) + 1, 3))
-        F[:-1] += st.fe[:, :3]
-        F[1:] += st.fe[:, 3:]
-        return F[1:].ravel()
-
-    def band(self, st: "ElementState") -> np.ndarray:
-        Ke = self.el.tangent(st)
-        return np.bincount(self.kidx, Ke.ravel(), minlength=16 * self.ndof + 1)[:-1].reshape(16, self.ndof)
+        """Internal force vector (free dofs), N, (M1, M2) and, if asked, the banded tangent at nodal
+        displacements U (n+1, 3)."""
+        np.add(self.X3, U, out=self.P)
+        self.F[:] = 0.0
+        self.residual()
+        return -self.R, self.N, (self.M[0], self.M[1]), self.band() if tangent else None
 
 
 @dataclass(frozen=True)
@@ -186,6 +252,10 @@ def _ke_pattern() -> np.ndarray:
 
 
 _KE_PATTERN = _ke_pattern()
+# (6, 36): the same from the complex columns (A, w, κ e) seen as floats (A, 0, Re w, Im w, κ c, κ s):
+# T_xx = A + Re w, T_xy = Im w, T_yy = A - Re w, v_x = κ s, v_y = -κ c
+_KE_LINEAR = np.array([[1, 0, 1, 0, 0], [0, 0, 0, 0, 0], [1, 0, -1, 0, 0], [0, 1, 0, 0, 0], [0, 0, 0, 0, -1],
+                       [0, 0, 0, 1, 0]], float) @ _KE_PATTERN[:5]
 
 
 class Elements:
@@ -202,12 +272,14 @@ class Elements:
         b = m.X[1:] if X0b is None else X0b
         d0 = b - a
         self.l0 = np.hypot(d0[:, 0], d0[:, 1])
-        self.l0sq = self.l0**2
-        self.b0 = np.arctan2(d0[:, 1], d0[:, 0])
+        self.e0c = (d0[:, 0] - 1j * d0[:, 1]) / self.l0  # conj of the reference chord's direction
         phi = 12.0 * m.EI / (m.GA * self.l0**2)
         k = m.EI / (self.l0 * (1.0 + phi))
         self.k11, self.k12 = k * (4 + phi), k * (2 - phi)
+        self.ksum = self.k11 + self.k12
+        self.kconst = self.k11[:, None] * _KE_PATTERN[5] + self.k12[:, None] * _KE_PATTERN[6]  # (E, 36) rotational
         self.ka = m.EA / self.l0
+        self.ka_half = 0.5 * self.ka
         self.EA, self.EI = m.EA, m.EI
 
     def evaluate(self, X, U) -> "ElementState":
@@ -217,49 +289,43 @@ class Elements:
     def evaluate_pairs(self, xa, xb, ta, tb) -> "ElementState":
         """Current end positions xa, xb (E, 2) and nodal rotations ta, tb (E,) of every element:
         end forces fe (E, 6) and section forces; `tangent(state)` gives the stiffnesses."""
-        dx, dy = xb[:, 0] - xa[:, 0], xb[:, 1] - xa[:, 1]
-        l = np.sqrt(dx * dx + dy * dy)
-        c, s = dx / l, dy / l
+        dz = np.ascontiguousarray(xb - xa, dtype=float).view(complex)[:, 0]
+        l = np.abs(dz)
+        e = dz / l
         # Chord angle on the branch nearest to the element's mean nodal rotation: local rotations
         # stay small, so this picks the physical 2π multiple without history (a wrapped θ̄ alone
         # would let Newton land on a node turned by an extra 2π).
         tm = 0.5 * (ta + tb)
-        alpha = tm + _wrap(np.arctan2(dy, dx) - self.b0 - tm)  # rigid rotation β - β0
-        N = self.ka * (l * l - self.l0sq) / (l + self.l0)
+        alpha = tm + np.angle(dz * self.e0c * np.exp(-1j * tm))  # rigid rotation β - β0
+        N = self.ka * (l - self.l0)
         t1, t2 = ta - alpha, tb - alpha
         M1 = self.k11 * t1 + self.k12 * t2
         M2 = self.k12 * t1 + self.k11 * t2
         q = (M1 + M2) / l
+        f = ((1j * q - N) * e).view(float).reshape(-1, 2)  # (-N c - q s, -N s + q c)
         fe = np.empty((len(l), 6))
-        fe[:, 0] = -N * c - q * s
-        fe[:, 1] = -N * s + q * c
+        fe[:, :2] = f
+        fe[:, 3:5] = -f
         fe[:, 2] = M1
-        fe[:, 3] = -fe[:, 0]
-        fe[:, 4] = -fe[:, 1]
         fe[:, 5] = M2
-        return ElementState(fe, N, M1, M2, c, s, l, q)
+        return ElementState(fe, N, M1, M2, e.real, e.imag, l, q)
 
     def tangent(self, st: "ElementState") -> np.ndarray:
         """Consistent element tangents Ke (E, 6, 6) at a state."""
-        c, s, l, q, N = st.c, st.s, st.l, st.q, st.N
         # K = Bᵀ K_l B + (z zᵀ/l) N + (r zᵀ + z rᵀ)(M1 + M2)/l², written out: with e = (c, s),
         # p = (s, -c), the translational dofs (0, 1, 3, 4) carry ±T, T = ka e eᵀ + β p pᵀ - (q/l)(e pᵀ + p eᵀ),
         # β = 2(k11 + k12)/l² + N/l; the rotations couple through ∓κ p, κ = (k11 + k12)/l; the
-        # rotational block is [[k11, k12], [k12, k11]]. One (E, 7) @ (7, 36) product builds them all.
-        ql = q / l
-        ksum = self.k11 + self.k12
-        beta = 2.0 * ksum / (l * l) + N / l
-        kap = ksum / l
-        cc, ss, cs = c * c, s * s, c * s
-        C = np.empty((len(l), 7))
-        C[:, 0] = self.ka * cc + beta * ss - 2.0 * ql * cs
-        C[:, 1] = (self.ka - beta) * cs - ql * (ss - cc)
-        C[:, 2] = self.ka * ss + beta * cc + 2.0 * ql * cs
-        C[:, 3] = kap * s
-        C[:, 4] = -kap * c
-        C[:, 5] = self.k11
-        C[:, 6] = self.k12
-        return (C @ _KE_PATTERN).reshape(-1, 6, 6)
+        # rotational block is [[k11, k12], [k12, k11]]. In complex numbers (_Model.band) one
+        # (E, 6) @ (6, 36) product builds them all.
+        l = st.l
+        e = st.c + 1j * st.s
+        kap = self.ksum / l
+        A = 0.5 * (self.ka + (2.0 * kap + st.N) / l)
+        Z = np.empty((len(l), 3), complex)
+        Z[:, 0] = A
+        Z[:, 1] = ((self.ka - A) + 1j * (st.q / l)) * (e * e)
+        Z[:, 2] = kap * e
+        return (Z.view(float) @ _KE_LINEAR + self.kconst).reshape(-1, 6, 6)
 
     def energy(self, N, M1, M2):
         """Strain energy of every element: N²/(2 ka) + ½ θ̄ᵀ kb θ̄ (θ̄ from the end moments)."""
@@ -290,62 +356,79 @@ def solve(m: Mesh, wrench, steps: int = 10, factors=None, tol: float = 1e-10, ma
 
     A step whose Newton iteration does not converge is cut in half (up to max_cuts times).
     Convergence: ‖R‖ ≤ tol·‖λ F_ext‖ (moments measured as forces at the beam's length scale L),
-    or a Newton correction below 1e-13·L (the residual's round-off floor is reached).
+    or a Newton correction below 1e-10·L (the residual's round-off floor is reached).
     """
     from scipy.linalg import lapack
 
     model = _Model(m)
-    n = m.elements
     F = np.zeros(model.ndof)
     F[-3:] = wrench
-    Lc = float(np.sum(model.el.l0))
-    scale = np.tile([1.0, 1.0, 1.0 / Lc], n)
-    dscale = np.tile([1.0 / Lc, 1.0 / Lc, 1.0], n)
+    ref = float(np.linalg.norm(F * model.scale))
     lam_list = np.arange(1, steps + 1) / steps if factors is None else np.asarray(factors, float)
-    U = np.zeros((n + 1, 3))
+    P = model.X3.copy()  # the nodes' positions and rotations
     out, ok, lam_done = [], True, 0.0
-    prev = None  # the converged state before the last one, (U, λ): a secant predictor for the next load
+    prev = None  # the converged state before the last one, (P, λ): a secant predictor for the next load
     gbsv = lapack.get_lapack_funcs("gbsv", dtype=np.float64)
+    newton = lambda guess, lam: _newton(model, guess, lam * F, max(abs(lam) * ref, 1e-300), tol, max_iter, gbsv)  # noqa: E731
     with single_thread():
         for target in lam_list:
             dl, cuts = target - lam_done, 0
             while ok and lam_done < target:
                 lam = target if lam_done + dl >= target - 1e-14 * abs(target) else lam_done + dl
-                guess = U if prev is None else U + (U - prev[0]) * ((lam - lam_done) / (lam_done - prev[1]))
-                Utry, iters, res, conv, last = _newton(model, guess, lam * F, scale, dscale, tol, max_iter, gbsv)
+                guess = P if prev is None else _predict(model, P, prev[0], (lam - lam_done) / (lam_done - prev[1]))
+                Ptry, iters, res, conv = newton(guess, lam)
                 if not conv and prev is not None:  # the secant overshot: start from the last state
-                    Utry, iters, res, conv, last = _newton(model, U, lam * F, scale, dscale, tol, max_iter, gbsv)
+                    Ptry, iters, res, conv = newton(P, lam)
                 if conv:
-                    prev = (U, lam_done)
-                    U, lam_done = Utry, lam
+                    prev = (P, lam_done)
+                    P, lam_done = Ptry, lam
                 else:
                     dl, cuts = dl / 2, cuts + 1
                     ok = cuts <= max_cuts
             if not ok:
                 break
-            N, M12 = last if last is not None else model.forces(U, False)[1:3]
-            out.append(Step(float(target), U.copy(), N, M12[0], M12[1], iters, res))
+            out.append(Step(float(target), P - model.X3, model.N, model.M[0], model.M[1], iters, res))
     return Result(m, tuple(float(v) for v in wrench), tuple(out), ok)
 
 
-def _newton(model: _Model, U0, Fext, scale, dscale, tol, max_iter, gbsv):
-    """Newton at one load; returns (U, iterations, residual, converged, (N, (M1, M2)) or None)."""
-    U = U0.copy()
-    ref = max(float(np.linalg.norm(Fext * scale)), 1e-300)
-    res = math.inf
+def _predict(model: _Model, P: np.ndarray, P0: np.ndarray, r: float) -> np.ndarray:
+    """The secant predictor in the elements' own variables: from the converged states P0 and P, each
+    chord's log (length and angle) and each node's rotation carried on by r times their last
+    increment, the nodes rebuilt from the clamp along the chords. (A secant in the nodes' positions
+    would shorten every chord that turns; the axial stiffness, orders above the bending's, would make
+    that the predictor's residual, and Newton would need an iteration more per step.)"""
+    d1, d0 = model.chords(P), model.chords(P0)
+    out = np.empty_like(P)
+    np.cumsum(d1 * (d1 / d0) ** r, out=model.pos[1:])
+    model.pos[1:] += model.pos[0]
+    out[:, :2] = model.pos.view(float).reshape(-1, 2)
+    out[:, 2] = P[:, 2] + r * (P[:, 2] - P0[:, 2])
+    return out
+
+
+def _newton(model: _Model, P0, Fext, ref, tol, max_iter, gbsv):
+    """Newton at one load (ref: the norm of the scaled load) from state P0; returns (P, iterations,
+    residual, converged), the model's N and M those at P when converged."""
+    P, R, scale, dscale = model.P, model.R, model.scale, model.dscale
+    P[:] = P0
+    model.F[:] = Fext
+    res, tiny = math.inf, False
     for it in range(1, max_iter + 1):
-        st = model.el.evaluate(model.m.X, U)
-        R = Fext - model.assemble_force(st)
-        res = float(np.linalg.norm(R * scale)) / ref
-        if res <= tol:
-            return U, it - 1, res, True, (st.N, (st.M1, st.M2))
-        _, _, x, info = gbsv(5, 5, model.band(st), R, overwrite_ab=1)  # the band has gbsv's 2 kl + ku + 1 rows
-        if info != 0 or not np.all(np.isfinite(x)):
-            return U, it, res, False, None
-        U[1:] += x.reshape(-1, 3)
+        model.residual()
+        r = R * scale
+        res = math.sqrt(r @ r) / ref
+        if res <= tol or tiny:
+            return P.copy(), it - 1, res, True
+        # the band has gbsv's 2 kl + ku + 1 rows; R is rebuilt next iteration: solve in place
+        _, _, x, info = gbsv(5, 5, model.band(), R, overwrite_ab=1, overwrite_b=1)
+        step = float(np.abs(x * dscale).max())  # NaN or inf if the solve broke down
+        if info != 0 or not math.isfinite(step):
+            return P.copy(), it, res, False
+        P[1:] += x.reshape(-1, 3)
         # Round-off floors the residual near eps·EA/ref. Newton converges quadratically, so once
         # a correction is below 1e-10 of the length scale (and 1e-10 rad), the error left after it
-        # is of order its square (times the conditioning): the iterate is converged without another evaluation.
-        if it > 1 and float(np.max(np.abs(x * dscale))) <= 1e-10:
-            return U, it, res, True, None
-    return U, max_iter, res, False, None
+        # is of order its square (times the conditioning): converged, once N and M are evaluated
+        # there. The first correction counts too: from a predictor right to round-off (a couple
+        # turns every chord alike, and the predictor in the chords' log is then exact) it is ~1e-16.
+        tiny = step <= 1e-10
+    return P.copy(), max_iter, res, False
