@@ -44,3 +44,70 @@ CASES = [
     Case(name="mechanics.corotational_wrench_with_mesh", run=corot_semicircle_with_mesh, target_s=50e-3, repeat=10,
          note=lambda r: f"newton={sum(s.iterations for s in r.steps)}"),
 ]
+
+
+# ---- issue 21 item 13: the co-rotational solve at the size the validation uses (16 elements per beam),
+# side by side with OpenSeesPy (the bench extra) at 16 and 64 elements
+
+def _opensees_cantilever(mesh, wrench, steps=10):
+    """The same mesh as corotational elasticBeamColumn elements in OpenSeesPy, node 1 clamped, the wrench
+    on the last node in `steps` load steps of Newton (NormDispIncr 1e-12): the tip (Δx, Δy, Δθ)."""
+    import ctypes
+    import importlib.util
+    import os
+
+    spec = importlib.util.find_spec("openseespylinux")
+    if spec is None:
+        raise ImportError("openseespy")
+    lib = os.path.join(spec.submodule_search_locations[0], "lib")
+    for name in ("libquadmath.so.0", "libgfortran.so.4", "libblas.so.3", "liblapack.so.3", "libgomp.so.1"):
+        if os.path.exists(os.path.join(lib, name)):  # its wheel ships them but does not find them itself
+            ctypes.CDLL(os.path.join(lib, name), mode=ctypes.RTLD_GLOBAL)
+    import openseespylinux.opensees as ops
+
+    ops.wipe()
+    ops.model("basic", "-ndm", 2, "-ndf", 3)
+    for i, (x, y) in enumerate(mesh.X):
+        ops.node(i + 1, float(x), float(y))
+    ops.fix(1, 1, 1, 1)
+    ops.geomTransf("Corotational", 1)
+    for e in range(mesh.elements):
+        ops.element("elasticBeamColumn", e + 1, e + 1, e + 2, float(mesh.EA[e]), 1.0, float(mesh.EI[e]), 1)
+    ops.timeSeries("Linear", 1)
+    ops.pattern("Plain", 1, 1)
+    ops.load(len(mesh.X), *map(float, wrench))
+    ops.system("BandGeneral")
+    ops.numberer("Plain")
+    ops.constraints("Plain")
+    ops.test("NormDispIncr", 1e-12, 30, 0)
+    ops.algorithm("Newton")
+    ops.integrator("LoadControl", 1.0 / steps)
+    ops.analysis("Static")
+    ops.analyze(steps)
+    return [ops.nodeDisp(len(mesh.X), k) for k in (1, 2, 3)]
+
+
+MESH16 = corotational.mesh(SEMI, 16)
+COUPLE, WRENCH = (0.0, 0.0, 1.0e5), (20.0, -50.0, 1.0e5)
+
+
+def _tip_note(r, mesh, wrench):
+    """Newton iterations, and the tip against OpenSeesPy's where it is installed."""
+    note = f"newton={sum(s.iterations for s in r.steps)}"
+    try:
+        return note + f", |tip - OpenSeesPy| {max(abs(a - b) for a, b in zip(r.steps[-1].tip, _opensees_cantilever(mesh, wrench))):.1e}"
+    except ImportError:
+        return note
+
+
+CASES += [
+    Case(name="mechanics.corotational_16el_couple", run=lambda: corotational.solve(MESH16, COUPLE, steps=10), repeat=50,
+         peer=lambda: _opensees_cantilever(MESH16, COUPLE), peer_name="OpenSeesPy",
+         note=lambda r: _tip_note(r, MESH16, COUPLE)),
+    Case(name="mechanics.corotational_16el_wrench", run=lambda: corotational.solve(MESH16, WRENCH, steps=10), repeat=50,
+         peer=lambda: _opensees_cantilever(MESH16, WRENCH), peer_name="OpenSeesPy",
+         note=lambda r: _tip_note(r, MESH16, WRENCH)),
+    Case(name="mechanics.corotational_64el_couple_peer", run=corot_semicircle, repeat=20,
+         peer=lambda: _opensees_cantilever(MESH, COUPLE), peer_name="OpenSeesPy",
+         note=lambda r: _tip_note(r, MESH, COUPLE)),
+]

@@ -144,7 +144,7 @@ class _Model:
     With φ the chord's rotation relative to the mean of its nodes' rotations, θ̄1,2 = ∓Δθ/2 - φ,
     so M1,2 = ∓(k11 - k12) Δθ/2 - (k11 + k12) φ (one (2, E) product) and q = (M1 + M2)/l =
     -2 (k11 + k12) φ/l. The tangent's translational block is one complex product (see `band`), put
-    into the band by one small matrix product and one bincount.
+    into the band with the constant rotational block by one small matrix product and one bincount.
     """
 
     def __init__(self, m: Mesh):
@@ -155,12 +155,11 @@ class _Model:
         self.X3 = np.zeros((n + 1, 3))
         self.X3[:, :2] = m.X
         self.kidx = _band_index(n)
-        self.band0 = self._scatter(el.kconst)  # the rotational block: constant
         kd2 = 0.5 * (el.k11 - el.k12)
         self.kd2s, self.ikq = np.stack([-kd2, kd2]), -2j * el.ksum
         Lc = float(np.sum(el.l0))  # the length scale of the tolerances (moments as forces at Lc)
-        self.scale = np.tile([1.0, 1.0, 1.0 / Lc], n)
-        self.dscale = np.tile([1.0 / Lc, 1.0 / Lc, 1.0], n)
+        self.scale, self.dscale = np.ones(3 * n), np.full(3 * n, 1.0 / Lc)
+        self.scale[2::3], self.dscale[2::3] = 1.0 / Lc, 1.0
         self.P = P = self.X3.copy()
         self.R, self.F = np.empty(3 * n), np.zeros(3 * n)
         R3, F3 = self.R.reshape(n, 3), self.F.reshape(n, 3)
@@ -168,8 +167,9 @@ class _Model:
                       F3[:, :2], F3[:, 2])
         self.d = np.empty((n, 2))
         self.dz = self.d.view(complex)[:, 0]  # the chords, as complex numbers (a view of d)
-        self.Z = np.zeros((n, 3), complex)  # per element: A, w, κ e (see band)
-        self.Zf = self.Z.view(float)  # (n, 6): A, 0, Re w, Im w, κ c, κ s
+        self.Z = np.zeros((n, 4), complex)  # per element: A, w, κ e (see band) and k11 + i k12
+        self.Z[:, 3] = el.k11 + 1j * el.k12
+        self.Zf = self.Z.view(float)  # (n, 8): A, 0, Re w, Im w, κ c, κ s, k11, k12
         self.pos = np.full(n + 1, m.X[0, 0] + 1j * m.X[0, 1])  # the predictor's nodes (node 0 fixed)
 
     def chords(self, P: np.ndarray) -> np.ndarray:
@@ -179,23 +179,29 @@ class _Model:
     def _scatter(self, Ke: np.ndarray) -> np.ndarray:
         return np.bincount(self.kidx, Ke.ravel(), minlength=16 * self.ndof + 1)[:-1].reshape(16, self.ndof)
 
-    def residual(self) -> None:
-        """self.R = self.F - f_int(self.P) over the free dofs; keeps the element state for `band`."""
+    def sections(self) -> None:
+        """The element state at self.P: chord lengths l, directions e, N, (M1, M2) and φ."""
         el, dz = self.el, self.dz
-        pb, pa, ta, tb, Rf, Rf0, Rm, Rm0, Ff, Fm = self.views
+        pb, pa, ta, tb = self.views[:4]
         np.subtract(pb, pa, out=self.d)
         self.l = l = np.abs(dz)
-        self.e = e = dz / l
+        self.e = dz / l
         # φ = β - β0 - (θa + θb)/2 on (-π, π]: the chord angle on the branch nearest the mean nodal
         # rotation, so that a rotation of any size is unambiguous without history
         w = dz * el.e0c * np.exp((ta + tb) * -0.5j)
-        phi = np.arctan2(w.imag, w.real)
+        self.phi = phi = np.arctan2(w.imag, w.real)
         self.M = M = self.kd2s * (tb - ta)
         M -= el.ksum * phi
-        self.N = N = el.ka * (l - el.l0)
-        g = self.ikq * phi / l - N  # i q - N
+        self.N = el.ka * (l - el.l0)
+
+    def residual(self) -> None:
+        """self.R = self.F - f_int(self.P) over the free dofs; keeps the element state for `band`."""
+        self.sections()
+        Rf, Rf0, Rm, Rm0, Ff, Fm = self.views[4:]
+        M = self.M
+        g = self.ikq * self.phi / self.l - self.N  # i q - N
         self.q = g.imag
-        fv = (g * e).view(float).reshape(-1, 2)  # end forces at the start node, global axes
+        fv = (g * self.e).view(float).reshape(-1, 2)  # end forces at the start node, global axes
         np.add(Ff, fv, out=Rf)  # node k + 1 ends element k (end force -f_k) ...
         Rf0 -= fv[1:]  # ... and starts element k + 1
         np.subtract(Fm, M[1], out=Rm)
@@ -213,7 +219,7 @@ class _Model:
         Z[:, 0] = A
         np.multiply((el.ka - A) + 1j * (self.q / l), e * e, out=Z[:, 1])
         np.multiply(kap, e, out=Z[:, 2])
-        return self._scatter(self.Zf @ _KE_LINEAR) + self.band0
+        return self._scatter(self.Zf @ _KE_CHAIN)
 
     def forces(self, U: np.ndarray, tangent: bool):
         """Internal force vector (free dofs), N, (M1, M2) and, if asked, the banded tangent at nodal
@@ -256,6 +262,7 @@ _KE_PATTERN = _ke_pattern()
 # T_xx = A + Re w, T_xy = Im w, T_yy = A - Re w, v_x = κ s, v_y = -κ c
 _KE_LINEAR = np.array([[1, 0, 1, 0, 0], [0, 0, 0, 0, 0], [1, 0, -1, 0, 0], [0, 1, 0, 0, 0], [0, 0, 0, 0, -1],
                        [0, 0, 0, 1, 0]], float) @ _KE_PATTERN[:5]
+_KE_CHAIN = np.r_[_KE_LINEAR, _KE_PATTERN[5:]]  # (8, 36): and the rotational block from (k11, k12)
 
 
 class Elements:
@@ -412,12 +419,12 @@ def _newton(model: _Model, P0, Fext, ref, tol, max_iter, gbsv):
     P, R, scale, dscale = model.P, model.R, model.scale, model.dscale
     P[:] = P0
     model.F[:] = Fext
-    res, tiny = math.inf, False
+    res = math.inf
     for it in range(1, max_iter + 1):
         model.residual()
         r = R * scale
         res = math.sqrt(r @ r) / ref
-        if res <= tol or tiny:
+        if res <= tol:
             return P.copy(), it - 1, res, True
         # the band has gbsv's 2 kl + ku + 1 rows; R is rebuilt next iteration: solve in place
         _, _, x, info = gbsv(5, 5, model.band(), R, overwrite_ab=1, overwrite_b=1)
@@ -427,8 +434,10 @@ def _newton(model: _Model, P0, Fext, ref, tol, max_iter, gbsv):
         P[1:] += x.reshape(-1, 3)
         # Round-off floors the residual near eps·EA/ref. Newton converges quadratically, so once
         # a correction is below 1e-10 of the length scale (and 1e-10 rad), the error left after it
-        # is of order its square (times the conditioning): converged, once N and M are evaluated
-        # there. The first correction counts too: from a predictor right to round-off (a couple
-        # turns every chord alike, and the predictor in the chords' log is then exact) it is ~1e-16.
-        tiny = step <= 1e-10
+        # is of order its square (times the conditioning): converged, with N and M evaluated there.
+        # The first correction counts too: from a predictor right to round-off (a couple turns
+        # every chord alike, and the predictor in the chords' log is then exact) it is ~1e-16.
+        if step <= 1e-10:
+            model.sections()
+            return P.copy(), it, res, True
     return P.copy(), max_iter, res, False
