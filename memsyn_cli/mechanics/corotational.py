@@ -374,7 +374,7 @@ def solve(m: Mesh, wrench, steps: int = 10, factors=None, tol: float = 1e-10, ma
     lam_list = np.arange(1, steps + 1) / steps if factors is None else np.asarray(factors, float)
     P = model.X3.copy()  # the nodes' positions and rotations
     out, ok, lam_done = [], True, 0.0
-    prev = None  # the converged state before the last one, (P, λ): a secant predictor for the next load
+    prev = []  # the converged states before the last (up to two, (P, λ)): the predictor's
     gbsv = lapack.get_lapack_funcs("gbsv", dtype=np.float64)
     newton = lambda guess, lam: _newton(model, guess, lam * F, max(abs(lam) * ref, 1e-300), tol, max_iter, gbsv)  # noqa: E731
     with single_thread():
@@ -382,12 +382,12 @@ def solve(m: Mesh, wrench, steps: int = 10, factors=None, tol: float = 1e-10, ma
             dl, cuts = target - lam_done, 0
             while ok and lam_done < target:
                 lam = target if lam_done + dl >= target - 1e-14 * abs(target) else lam_done + dl
-                guess = P if prev is None else _predict(model, P, prev[0], (lam - lam_done) / (lam_done - prev[1]))
+                guess = _predict(model, [*prev, (P, lam_done)], lam) if prev else P
                 Ptry, iters, res, conv = newton(guess, lam)
-                if not conv and prev is not None:  # the secant overshot: start from the last state
+                if not conv and prev:  # the extrapolation overshot: start from the last state
                     Ptry, iters, res, conv = newton(P, lam)
                 if conv:
-                    prev = (P, lam_done)
+                    prev = [*prev[-1:], (P, lam_done)]
                     P, lam_done = Ptry, lam
                 else:
                     dl, cuts = dl / 2, cuts + 1
@@ -398,18 +398,25 @@ def solve(m: Mesh, wrench, steps: int = 10, factors=None, tol: float = 1e-10, ma
     return Result(m, tuple(float(v) for v in wrench), tuple(out), ok)
 
 
-def _predict(model: _Model, P: np.ndarray, P0: np.ndarray, r: float) -> np.ndarray:
-    """The secant predictor in the elements' own variables: from the converged states P0 and P, each
-    chord's log (length and angle) and each node's rotation carried on by r times their last
-    increment, the nodes rebuilt from the clamp along the chords. (A secant in the nodes' positions
-    would shorten every chord that turns; the axial stiffness, orders above the bending's, would make
-    that the predictor's residual, and Newton would need an iteration more per step.)"""
-    d1, d0 = model.chords(P), model.chords(P0)
+def _predict(model: _Model, states: list, lam: float) -> np.ndarray:
+    """The predictor in the elements' own variables: each chord's log (length and angle) and each
+    node's rotation extrapolated to λ through the last two or three converged states (λ_i, P_i) by
+    Lagrange's polynomial, the nodes rebuilt from the clamp along the chords. (Extrapolating the
+    nodes' positions instead would shorten every chord that turns; the axial stiffness, orders above
+    the bending's, would make that the predictor's residual, and Newton would need an iteration more
+    per step. A couple turns every chord alike, linearly in λ: for it the predictor is exact.)"""
+    (P, t2), ts = states[-1], [t for _, t in states[:-1]]
+    w = [math.prod((lam - u) / (t - u) for u in (*ts, t2) if u != t) for t in ts]  # the basis at λ of each earlier state
+    d2 = model.chords(P)
+    logd, rot = 0.0, P[:, 2].copy()
+    for wk, (Pk, _) in zip(w, states[:-1]):  # f(λ) = f2 + Σ w_k (f_k - f2), the weights summing to one
+        logd = logd + wk * np.log(model.chords(Pk) / d2)
+        rot += wk * (Pk[:, 2] - P[:, 2])
     out = np.empty_like(P)
-    np.cumsum(d1 * (d1 / d0) ** r, out=model.pos[1:])
+    np.cumsum(d2 * np.exp(logd), out=model.pos[1:])
     model.pos[1:] += model.pos[0]
     out[:, :2] = model.pos.view(float).reshape(-1, 2)
-    out[:, 2] = P[:, 2] + r * (P[:, 2] - P0[:, 2])
+    out[:, 2] = rot
     return out
 
 
