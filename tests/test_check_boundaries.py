@@ -254,3 +254,35 @@ def test_transmission_angle_at_its_limit(f):
     (c,) = [c for c in checks(an, min_transmission_deg=40.0) if c.name == "transmission-angle"]
     assert c.passed == (f > 1)
     assert all(c.passed for c in checks(an, 40.0) if c.name != "transmission-angle")
+
+
+# ---------------------------------------------------------------- what the checks say (survivors of `make mutation`)
+
+def test_drc_checks_name_each_violation_and_count_the_rest():
+    """drc.checks: one check per rule that ran; a failed one lists its first five violations (Violation.line,
+    joined by '; ') and counts the others; a passed one says what was checked (its rule's text)."""
+    squares = [box(30 * k, 0, 30 * k + 2, 2) for k in range(7)]  # 7 bodies of 4 µm² < min_area 100 µm²
+    rep = drc.check({"device": [_item(p) for p in squares]}, RULES, None)
+    by = {c.name: c for c in drc.checks(rep)}
+    assert set(by) == {f"drc-{r}" for r in rep.checked}
+    area = [v for v in rep.violations if v.rule == "min-area"]
+    assert len(area) == 7 and by["drc-min-area"].passed is False
+    assert by["drc-min-area"].detail == "; ".join(v.line() for v in area[:5]) + "; and 2 more"
+    assert by["drc-grid"].passed is True and by["drc-grid"].detail == "every vertex on the 1 nm grid"
+    assert by["drc-acute-angle"].detail == "no corner under 90°"
+    two = drc.checks(drc.check({"device": [_item(p) for p in squares[:2]]}, RULES, None))
+    assert next(c for c in two if c.name == "drc-min-area").detail == "; ".join(
+        v.line() for v in drc.check({"device": [_item(p) for p in squares[:2]]}, RULES, None).violations
+        if v.rule == "min-area")
+
+
+@pytest.mark.parametrize("sign, angle, ok", [(1.0, 0.0, False), (-1.0, 180.0, True)])
+def test_joint_angle_survives_a_dot_product_rounded_past_one(sign, angle, ok, fourbar, monkeypatch):
+    """Two links' unit directions whose dot product rounds just past ±1 (folded or straight links): the
+    joint angle is 0° (fails: the links lie on each other) or 180° (passes), not a math domain error."""
+    from memsyn_cli.hinges import substitute
+
+    monkeypatch.setattr(substitute, "_directions", lambda prb, j: (np.array([1.0, 0.0]), np.array([sign * (1 + 4e-16), 0.0])))
+    design, spec, mat = fourbar
+    got = [c for c in substitute.checks(design.hinges, mat, design.prb, spec.hinges) if c.name == "joint-angle"]
+    assert all(c.passed == ok and f"meet at {angle:.1f}°" in c.detail for c in got)
