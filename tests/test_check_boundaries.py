@@ -258,22 +258,63 @@ def test_transmission_angle_at_its_limit(f):
 
 # ---------------------------------------------------------------- what the checks say (survivors of `make mutation`)
 
-def test_drc_checks_name_each_violation_and_count_the_rest():
+@pytest.mark.parametrize("n, more", [(2, ""), (5, ""), (6, "; and 1 more"), (7, "; and 2 more")])
+def test_drc_checks_name_each_violation_and_count_the_rest(n, more):
     """drc.checks: one check per rule that ran; a failed one lists its first five violations (Violation.line,
     joined by '; ') and counts the others; a passed one says what was checked (its rule's text)."""
-    squares = [box(30 * k, 0, 30 * k + 2, 2) for k in range(7)]  # 7 bodies of 4 µm² < min_area 100 µm²
+    squares = [box(30 * k, 0, 30 * k + 2, 2) for k in range(n)]  # bodies of 4 µm² < min_area 100 µm²
     rep = drc.check({"device": [_item(p) for p in squares]}, RULES, None)
     by = {c.name: c for c in drc.checks(rep)}
     assert set(by) == {f"drc-{r}" for r in rep.checked}
     area = [v for v in rep.violations if v.rule == "min-area"]
-    assert len(area) == 7 and by["drc-min-area"].passed is False
-    assert by["drc-min-area"].detail == "; ".join(v.line() for v in area[:5]) + "; and 2 more"
+    assert len(area) == n and by["drc-min-area"].passed is False
+    assert by["drc-min-area"].detail == "; ".join(v.line() for v in area[:5]) + more
     assert by["drc-grid"].passed is True and by["drc-grid"].detail == "every vertex on the 1 nm grid"
     assert by["drc-acute-angle"].detail == "no corner under 90°"
-    two = drc.checks(drc.check({"device": [_item(p) for p in squares[:2]]}, RULES, None))
-    assert next(c for c in two if c.name == "drc-min-area").detail == "; ".join(
-        v.line() for v in drc.check({"device": [_item(p) for p in squares[:2]]}, RULES, None).violations
-        if v.rule == "min-area")
+
+
+def _unit(deg: float) -> np.ndarray:
+    return np.array([math.cos(math.radians(deg)), math.sin(math.radians(deg))])
+
+
+@pytest.mark.parametrize("f", [BELOW, ABOVE])
+def test_joint_angle_at_its_limit(f, fourbar, monkeypatch):
+    """Two links meeting at f x MIN_JOINT_ANGLE_DEG at every joint: below it they lie on each other."""
+    from memsyn_cli.hinges import substitute
+
+    a = f * substitute.MIN_JOINT_ANGLE_DEG
+    monkeypatch.setattr(substitute, "_directions", lambda prb, j: (_unit(0.0), _unit(a)))
+    design, spec, mat = fourbar
+    got = [c for c in substitute.checks(design.hinges, mat, design.prb, spec.hinges) if c.name == "joint-angle"]
+    assert [c.location for c in got] == [h.joint for h in design.hinges]
+    for c, h in zip(got, design.hinges):
+        assert c.passed == (f > 1)
+        said = c.detail.split(" meet at ")
+        assert said[0] == f"links {h.beam_link[0]} and {h.beam_link[1]}" and said[1].endswith(f"° at joint {h.joint} "
+                                                                                            "(below 5° they lie on each other: no hinge fits between them)")
+        assert float(said[1].split("°")[0]) == pytest.approx(a, abs=0.051)
+
+
+def test_joint_angle_at_exactly_its_limit_passes(fourbar, monkeypatch):
+    """At the limit itself (links at right angles, 90° exactly, and the limit set to 90°) the check passes."""
+    from memsyn_cli.hinges import substitute
+
+    monkeypatch.setattr(substitute, "_directions", lambda prb, j: (np.array([1.0, 0.0]), np.array([0.0, 1.0])))
+    monkeypatch.setattr(substitute, "MIN_JOINT_ANGLE_DEG", 90.0)
+    design, spec, mat = fourbar
+    got = [c for c in substitute.checks(design.hinges, mat, design.prb, spec.hinges) if c.name == "joint-angle"]
+    assert got and all(c.passed for c in got)
+
+
+@pytest.mark.parametrize("f", [BELOW, ABOVE])
+def test_hinge_drift_at_its_limit(f, fourbar):
+    """The first hinge's pole drifting f x (max_drift_fraction x its shorter link) from its elastic centre."""
+    design, spec, _ = fourbar
+    h = design.hinges[0]
+    shortest = min(design.prb.links[n].length_um for n in h.beam_link)
+    c = _hinge_check(fourbar, "hinge-drift", drift_um=f * spec.hinges.max_drift_fraction * shortest)
+    assert c.passed == (f < 1) and c.location == h.joint
+    assert f"drifts {f * spec.hinges.max_drift_fraction * shortest:.2f} µm" in c.detail
 
 
 @pytest.mark.parametrize("sign, angle, ok", [(1.0, 0.0, False), (-1.0, 180.0, True)])
