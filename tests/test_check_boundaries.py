@@ -327,3 +327,41 @@ def test_joint_angle_survives_a_dot_product_rounded_past_one(sign, angle, ok, fo
     design, spec, mat = fourbar
     got = [c for c in substitute.checks(design.hinges, mat, design.prb, spec.hinges) if c.name == "joint-angle"]
     assert all(c.passed == ok and f"meet at {angle:.1f}°" in c.detail for c in got)
+
+
+def _layout(polys, bbox=(0.0, 0.0, 10.0, 10.0)):
+    from memsyn_cli.layout.model import LayerData, Layout
+
+    return Layout(layers={"device": LayerData(layer=1, polygons=polys)}, bbox_um=bbox)
+
+
+def test_layout_valid_names_each_invalid_polygon():
+    """layout-valid: a bow-tie (self-intersecting) and a plate whose hole crosses its outline are invalid,
+    named by tag or, untagged, by index; valid polygons say how many there are."""
+    from memsyn_cli.layout.build import validity
+    from memsyn_cli.layout.model import PolygonData
+
+    square = [(0.0, 0.0), (10.0, 0.0), (10.0, 10.0), (0.0, 10.0)]
+    ok = [PolygonData(square, [], "link:a"), PolygonData(square, [[(2.0, 2.0), (4.0, 2.0), (4.0, 4.0)]], "")]
+    c = validity(_layout(ok))
+    assert c.name == "layout-valid" and c.passed is True
+    assert c.detail == "2 polygons, all valid on the 1 nm grid"
+    bow = PolygonData([(0.0, 0.0), (10.0, 10.0), (10.0, 0.0), (0.0, 10.0)], [], "link:bow")
+    crossing = PolygonData(square, [[(5.0, 5.0), (15.0, 5.0), (15.0, 7.0), (5.0, 7.0)]], "")
+    c = validity(_layout([ok[0], bow, crossing]))
+    assert c.name == "layout-valid" and c.passed is False
+    assert c.detail == "invalid polygons after snapping to the 1 nm grid: device/link:bow, device/2"
+
+
+@pytest.mark.parametrize("f, ok", [(1.0, True), (1.0 + 1e-12, False)])
+def test_layout_valid_at_the_gds_coordinate_limit(f, ok):
+    """A device reaching GDSII's ±(2³¹ - 1) nm passes; a hair beyond it fails, saying so."""
+    from memsyn_cli.export.files import GDS_LIMIT_UM
+    from memsyn_cli.layout.build import validity
+    from memsyn_cli.layout.model import PolygonData
+
+    c = validity(_layout([PolygonData([(0.0, 0.0), (10.0, 0.0), (10.0, 10.0)], [], "")],
+                         bbox=(-f * GDS_LIMIT_UM, 0.0, 10.0, 10.0)))
+    assert c.name == "layout-valid" and c.passed is ok
+    if not ok:
+        assert c.detail.startswith("the device spans (") and c.detail.endswith(f"beyond GDSII's ±{GDS_LIMIT_UM:g} µm")

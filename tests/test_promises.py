@@ -143,3 +143,66 @@ def test_report_marks_exactly_the_failed_check(fourbar_design):
     assert page.count(">FAIL<") == 1 and f"1 of {len(d.checks)} checks fail" in page
     row = page[page.index(">FAIL<"):].split("</tr>")[0]
     assert "joint D must turn ±99.0° (seeded)" in row
+
+
+def _sweep_results():
+    """Eight variants over two swept fields: feasible, over the constraint's max, under its min, failed its
+    checks, one without the objective figure, two on the bounds (feasible), one without the constrained
+    figure."""
+    figs = [{"f": 2.5, "g": 0.5, "x": 7}, {"f": 1.0, "g": 3.0}, {"f": 0.5, "g": -2.0}, {"f": 0.1, "g": 0.0},
+            {"g": 0.0, "y": "a"}, {"f": 3.0, "g": -1.0}, {"f": 4.0, "g": 1.0}, {"f": 0.2}]
+    status = ["passed", "passed", "passed", "failed", "passed", "passed", "passed", "passed"]
+    return [_result(i, s, figures=fg, params={"hinges.width_um": 3 + i, "layout.scale": [1.5, None][i % 2]})
+            for i, (s, fg) in enumerate(zip(status, figs))]
+
+
+def test_sweep_table_and_record_hold_every_variant():
+    """sweep.csv: a header of the swept fields, status, feasibility and every figure (the objective and the
+    constraints first, the rest sorted), one row per variant, floats as repr, None empty, lists as JSON;
+    sweep.json: the record as written, the best of the feasible (within every bound, with the figure)."""
+    import csv
+    import io
+    import json
+
+    from memsyn_cli import sweep
+    from memsyn_cli.spec.sweep import SweepSpec
+
+    sw = SweepSpec(grid={"hinges.width_um": list(range(3, 11))}, zip={"layout.scale": [1.5, None] * 4},
+                   objective={"minimize": "f", "constraints": {"g": {"min": -1.0, "max": 1.0}}})
+    plan = SimpleNamespace(name="s", file="specs/s.yaml", sweep=sw, variants=[None] * 8)
+    rs = _sweep_results()
+    rec, files = sweep.report(plan, rs)
+    rows = list(csv.reader(io.StringIO(files["sweep.csv"].decode())))
+    assert rows[0] == ["variant", "hinges.width_um", "layout.scale", "status", "feasible", "f", "g", "x", "y"]
+    assert rows[1] == ["s0", "3", "1.5", "passed", "yes", "2.5", "0.5", "7", ""]
+    assert rows[2] == ["s1", "4", "", "passed", "no", "1.0", "3.0", "", ""]
+    assert rows[3][4] == "no" and rows[4][3:5] == ["failed", "no"] and rows[5][4:] == ["no", "", "0.0", "", "a"]
+    assert len(rows) == 9 and [r[4] for r in rows[6:]] == ["yes", "yes", "no"]
+    assert rec["feasible"] == 3 and rec["best"] == "s0" and rec["best_value"] == 2.5
+    assert rec["best_params"] == {"hinges.width_um": 3, "layout.scale": 1.5}
+    assert rec["objective"] == {"minimize": "f", "constraints": {"g": {"min": -1.0, "max": 1.0}}}
+    assert (rec["name"], rec["spec"], rec["variants"], rec["ran"]) == ("s", "specs/s.yaml", 8, 8)
+    assert [r["feasible"] for r in rec["rows"]] == [True, False, False, False, False, True, True, False]
+    assert rec["rows"][3] == {"variant": "s3", "params": {"hinges.width_um": 6, "layout.scale": None}, "status": "failed",
+                              "feasible": False, "figures": {"f": 0.1, "g": 0.0}}
+    assert "note" not in rec
+    assert files["sweep.json"] == (json.dumps(rec, indent=2, default=str) + "\n").encode()
+    assert sweep.line(rec) == ("sweep s: 8 variants, 3 feasible; best s0 (minimize f = 2.5) with hinges.width_um = 3, "
+                               "layout.scale = 1.5")
+
+
+def test_sweep_without_a_feasible_variant_or_the_figure_says_so():
+    from memsyn_cli import sweep
+    from memsyn_cli.spec.sweep import SweepSpec
+
+    sw = SweepSpec(grid={"hinges.width_um": [3, 4]}, objective={"maximize": "area"})
+    plan = SimpleNamespace(name="s", file="s.yaml", sweep=sw, variants=[None] * 2)
+    rs = [_result(0, "passed", figures={"f": 1.0}), _result(1, "failed", figures={"f": 2.0})]
+    rec, _ = sweep.report(plan, rs)
+    assert rec["best"] is None and rec["best_value"] is None and rec["best_params"] is None and rec["feasible"] == 0
+    assert rec["note"] == "'area' is not a result figure of these designs"
+    assert sweep.line(rec) == "sweep s: 2 variants, 0 feasible; no feasible variant to maximize area ('area' is not a " \
+                              "result figure of these designs)"
+    none, _ = sweep.report(SimpleNamespace(name="t", file="t.yaml", sweep=SweepSpec(grid={"a.b": [1]}), variants=[None]),
+                           [_result(0, "passed", figures={"f": 1.0})])
+    assert none["objective"] is None and none["feasible"] == 1 and sweep.line(none) == "sweep t: 1 variants, 1 feasible"
