@@ -108,7 +108,7 @@ def test_drc_vertices_4000_passes_4001_fails():
 G, TOL, W = 5.0, 0.05, 3.0  # trench, arc tolerance, minimum line of the hand-made bodies
 
 
-@pytest.mark.parametrize("f", [BELOW, ABOVE])
+@pytest.mark.parametrize("f", [BELOW, ABOVE, 1 - TOL / 2 / (G - 2 * TOL), 1 + TOL / 2 / (G - 2 * TOL)])
 def test_trench_clearance_at_its_limit(f):
     """Two bodies f x (trench - 2 tol) apart: `_clearance` allows each polygonised arc its chord tolerance."""
     from memsyn_cli.layout.build import _clearance
@@ -119,7 +119,7 @@ def test_trench_clearance_at_its_limit(f):
     assert f"{f * limit:.2f} µm (a–b)" in c.detail
 
 
-@pytest.mark.parametrize("f", [BELOW, ABOVE])
+@pytest.mark.parametrize("f", [BELOW, ABOVE, (W - 5 * TOL) / (W - 4 * TOL - 2e-3), (W - 4 * TOL) / (W - 4 * TOL - 2e-3)])
 def test_min_line_at_its_limit(f):
     """Two pads joined by a neck f x (the minimum line less the chord tolerance and 1 nm on either side,
     4 tol + 2 nm) wide: below it the neck does not survive erosion by half of that."""
@@ -127,9 +127,13 @@ def test_min_line_at_its_limit(f):
 
     neck = f * (W - 4 * TOL - 2e-3)
     body = shapely.union_all([box(0, 0, 30, 30), box(30, 15 - neck / 2, 80, 15 + neck / 2), box(80, 0, 110, 30)])
-    c = _min_line({"link": body}, {}, W, TOL)
+    c = _min_line({"link": body, "other": box(0, 50, 30, 80)}, {}, W, TOL)
     assert c.name == "min-line" and c.passed == (f > 1)
-    assert ("link" in c.detail) == (f < 1)
+    assert c.detail == (f"narrower than the {W:g} µm minimum line somewhere: link" if f < 1 else
+                        f"every body and beam is at least {W:g} µm wide")
+    two = _min_line({"a": body, "b": body}, {}, W, TOL).detail
+    assert two == (f"narrower than the {W:g} µm minimum line somewhere: a, b" if f < 1 else
+                   f"every body and beam is at least {W:g} µm wide")
 
 
 @pytest.fixture(scope="module")

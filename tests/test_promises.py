@@ -43,6 +43,32 @@ def test_junit_counts_crashes_and_bad_input_as_errors():
     assert cases["s5"].find("skipped") is not None
 
 
+def test_junit_says_what_each_outcome_means():
+    """The XML's declaration; a failure's message (its own, else the count, and '(unchanged since its last
+    output)' when skipped); an infeasible sweep variant skipped with its failed checks; an unchanged passed
+    spec skipped with the reason; nothing outside the elements."""
+    from memsyn_cli.batch import junit_xml
+
+    rs = [_result(0, "failed", failed_checks=["a", "b"]), _result(1, "failed", failed_checks=["c"], message="m", skipped=True),
+          _result(2, "passed", skipped=True), _result(3, "passed")]
+    rs.append(_result(4, "passed", message="infeasible variant", failed_checks=["d", "e"]))
+    rs[-1].status = "infeasible"
+    text = junit_xml(rs, "suite", 2.0)
+    assert text.startswith('<?xml version="1.0" encoding="UTF-8"?>\n<testsuites name="memsyn" tests="5" failures="2" '
+                           'errors="0" skipped="2" time="2.000">') and text.endswith("</testsuites>\n")
+    root = ET.fromstring(text)
+    assert all(not (el.tail or "").strip() and (el.tag in ("failure", "skipped", "error") or not (el.text or "").strip())
+               for el in root.iter())  # no stray text between the elements
+    cases = {c.get("name"): c for c in root.iter("testcase")}
+    f0, f1 = cases["s0"].find("failure"), cases["s1"].find("failure")
+    assert (f0.get("message"), f0.get("type"), f0.text) == ("2 check(s) failed", "failed-checks", "a\nb")
+    assert f1.get("message") == "m (unchanged since its last output)" and f1.text == "c"
+    assert cases["s2"].find("skipped").get("message") == "unchanged since its last output (use --force to rerun)"
+    inf = cases["s4"].find("skipped")
+    assert (inf.get("message"), inf.get("type"), inf.text) == ("infeasible variant", "infeasible", "d\ne")
+    assert not list(cases["s3"])
+
+
 # ---------------------------------------------------------------- a replace that fails (memsyn_cli/export/files.py)
 
 def test_a_failed_replace_puts_the_old_folder_back(tmp_path, monkeypatch):
