@@ -369,3 +369,19 @@ def test_layout_valid_at_the_gds_coordinate_limit(f, ok):
     assert c.name == "layout-valid" and c.passed is ok
     if not ok:
         assert c.detail.startswith("the device spans (") and c.detail.endswith(f"beyond GDSII's ±{GDS_LIMIT_UM:g} µm")
+
+
+def test_drc_pinches_are_width_notch_and_space_at_the_point():
+    """Where outlines pass through one point no edge pair faces across it: a hole touching its plate's
+    outline is a pinch of the silicon (width 0) and of the trench (notch 0), two bodies touching at a
+    corner are a space of 0, each located at the point, with its limit and its words."""
+    plate = Polygon([(0, 0), (40, 0), (40, 40), (20, 40), (0, 40)], [[(20, 40), (10, 20), (30, 20)]])
+    rep = drc.check({"device": [_item(plate), _item(box(100, 0, 101, 30))]}, RULES, None)  # and a 1 µm bar
+    assert 1.0 in [v.value for v in rep.violations if v.rule == "width" and not v.detail]  # kept beside the pinch
+    got = [(v.rule, v.value, v.limit, v.x, v.y, v.detail) for v in rep.violations if "point" in v.detail]
+    assert got == [("width", 0.0, RULES.min_line_um, 20.0, 40.0, "pinch: the silicon narrows to a point"),
+                   ("notch", 0.0, RULES.min_trench_um, 20.0, 40.0, "pinch: the trench narrows to a point")]
+    got = [(v.rule, v.value, v.limit, v.x, v.y, v.detail) for v in
+           drc.check({"device": [_item(box(0, 0, 10, 10)), _item(box(10, 10, 20, 20))]}, RULES, None).violations
+           if "point" in v.detail]
+    assert got == [("space", 0.0, RULES.min_trench_um, 10.0, 10.0, "two bodies touch at a point")]
