@@ -77,7 +77,9 @@ def test_a_failed_replace_puts_the_old_folder_back(tmp_path, monkeypatch):
     from memsyn_cli.errors import OutputError
     from memsyn_cli.export import files
 
-    files.write_folder(tmp_path, "d", {"a.txt": b"old", "b.txt": b"old b"})
+    files.write_folder(tmp_path, "d", {"a.txt": b"older"})
+    files.write_folder(tmp_path, "d", {"a.txt": b"old", "b.txt": b"old b"})  # a replace that works leaves no copy aside
+    assert sorted(p.name for p in tmp_path.iterdir() if not p.name.startswith(".memsyn")) == ["d"]
     real = os.replace
 
     def replace(src, dst):  # the new folder's rename (its staging name holds ".new.") fails
