@@ -385,3 +385,52 @@ def test_drc_pinches_are_width_notch_and_space_at_the_point():
            drc.check({"device": [_item(box(0, 0, 10, 10)), _item(box(10, 10, 20, 20))]}, RULES, None).violations
            if "point" in v.detail]
     assert got == [("space", 0.0, RULES.min_trench_um, 10.0, 10.0, "two bodies touch at a point")]
+
+
+def test_drc_rules_of_a_process():
+    """drc.rules_for: the process's line and trench, the grace (chord tolerance + 1 nm), areas of the
+    square of (line or trench - grace), the etch's depth and aspect ratio (DRIE's default 10)."""
+    from memsyn_cli.spec.material import ProcessSpec
+
+    p = ProcessSpec(etch="drie", depth_um=60.0, min_line_um=4.0)
+    r = drc.rules_for(p, 0.02)
+    assert (r.min_line_um, r.min_trench_um, r.depth_um, r.max_aspect) == (4.0, 6.0, 60.0, 10.0)
+    assert r.grace_um == pytest.approx(0.021, abs=1e-15)
+    assert r.min_area_um2 == pytest.approx((4.0 - 0.021) ** 2, rel=1e-15)
+    assert r.min_hole_um2 == pytest.approx((6.0 - 0.021) ** 2, rel=1e-15)
+    assert (r.max_vertices, r.grid_um) == (4000, 1e-3)
+
+
+@pytest.mark.parametrize("field, value, what", [("hinges.width_um", 2.9, "minimum line"),
+                                                ("layout.link_width_um", 2.5, "minimum line"),
+                                                ("hinges.gap_um", 4.5, "minimum trench")])
+def test_features_below_the_process_are_bad_input_naming_the_field(field, value, what, fourbar):
+    """A beam, link or trench narrower than the process etches (3 µm line, 5 µm trench on this DRIE) is an
+    InputError naming the spec field; at the process's own value it is not."""
+    from memsyn_cli.errors import InputError
+    from memsyn_cli.hinges import substitute
+
+    design, spec, mat = fourbar
+    section, key = field.split(".")
+    limit = {"minimum line": spec.process.min_line_um, "minimum trench": spec.process.trench_um}[what]
+
+    def sized(v):
+        hs = spec.hinges.model_copy(update={key: v}) if section == "hinges" else spec.hinges
+        ls = spec.layout.model_copy(update={key: v}) if section == "layout" else spec.layout
+        return substitute.size(design.prb, mat, spec.process, hs, ls)
+
+    with pytest.raises(InputError) as err:
+        sized(value)
+    assert err.value.field == field
+    assert err.value.message == f"{value:g} µm is below the process's {what} of {limit:g} µm"
+    assert sized(limit)  # at the limit: sized
+
+
+def test_drc_acute_angle_is_located_at_its_corner():
+    """Each acute corner is reported at its vertex (a parallelogram's two 89° corners, moved off the origin)."""
+    import shapely.affinity
+
+    hits = _hits("acute-angle", shapely.affinity.translate(_parallelogram(89.0, side=50.0), 7.0, 3.0))
+    corners = {(round(v.x, 6), round(v.y, 6)) for v in hits}
+    assert corners == {(7.0, 3.0), (round(7.0 + 50.0 + 50.0 * math.cos(math.radians(89.0)), 6),
+                                    round(3.0 + 50.0 * math.sin(math.radians(89.0)), 6))}
