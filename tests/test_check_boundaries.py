@@ -237,12 +237,29 @@ def test_hinge_elastic_centre_at_its_tolerance(f, fourbar):
     assert c.passed == (f < 1) and c.location == fourbar[0].hinges[0].joint
 
 
-@pytest.mark.parametrize("f", [BELOW, ABOVE])
+@pytest.mark.parametrize("f", [BELOW, ABOVE, 1.0, 1 + 5e-10, 1 + 2e-9])
 def test_hinge_range_at_the_strain_limit(f, fourbar):
-    """The joint asked to turn f x the rotation its beam allows at the material's strain limit."""
+    """The joint asked to turn f x the rotation its beam allows at the material's strain limit (the sizing
+    puts it a hair, 1e-9, inside: the check allows that much); what the check says."""
     h = fourbar[0].hinges[0]
+    mat = fourbar[2]
     c = _hinge_check(fourbar, "hinge-range", required_range_deg=f * h.allowable_range_deg)
-    assert c.passed == (f < 1)
+    assert c.passed == (f < 1 + 1e-9)
+    assert c.detail == (f"joint {h.joint} must turn ±{f * h.allowable_range_deg:.1f}° (motion × margin); the beam "
+                        f"(R {h.beam.radius_um:.1f} µm, w {h.beam.width_um:.1f} µm) allows ±{h.allowable_range_deg:.1f}° "
+                        f"at strain {mat.strain_limit:.2%}; peak strain {h.peak_strain_at_required:.3%}")
+
+
+def test_hinge_checks_pass_at_exactly_their_limits(fourbar):
+    """An elastic centre exactly CENTRE_TOL_UM off and a drift of exactly its fraction of the shorter link pass."""
+    from memsyn_cli.hinges.substitute import CENTRE_TOL_UM
+
+    design, spec, _ = fourbar
+    h = design.hinges[0]
+    shortest = min(design.prb.links[n].length_um for n in h.beam_link)
+    assert _hinge_check(fourbar, "hinge-elastic-centre", offset_um=CENTRE_TOL_UM).passed
+    c = _hinge_check(fourbar, "hinge-drift", drift_um=spec.hinges.max_drift_fraction * shortest)
+    assert c.passed and f"{spec.hinges.max_drift_fraction:.1%} of its shorter link" in c.detail
 
 
 # ---------------------------------------------------------------- kinematics (memsyn_cli/kinematics/analysis.py)

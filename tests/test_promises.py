@@ -177,7 +177,7 @@ def _sweep_results():
     """Eight variants over two swept fields: feasible, over the constraint's max, under its min, failed its
     checks, one without the objective figure, two on the bounds (feasible), one without the constrained
     figure."""
-    figs = [{"f": 2.5, "g": 0.5, "x": 7}, {"f": 1.0, "g": 3.0}, {"f": 0.5, "g": -2.0}, {"f": 0.1, "g": 0.0},
+    figs = [{"f": 2.5, "g": 0.5, "a": 7}, {"f": 1.0, "g": 3.0}, {"f": 0.5, "g": -2.0}, {"f": 0.1, "g": 0.0},
             {"g": 0.0, "y": "a"}, {"f": 3.0, "g": -1.0}, {"f": 4.0, "g": 1.0}, {"f": 0.2}]
     status = ["passed", "passed", "passed", "failed", "passed", "passed", "passed", "passed"]
     return [_result(i, s, figures=fg, params={"hinges.width_um": 3 + i, "layout.scale": [1.5, None][i % 2]})
@@ -201,7 +201,8 @@ def test_sweep_table_and_record_hold_every_variant():
     rs = _sweep_results()
     rec, files = sweep.report(plan, rs)
     rows = list(csv.reader(io.StringIO(files["sweep.csv"].decode())))
-    assert rows[0] == ["variant", "hinges.width_um", "layout.scale", "status", "feasible", "f", "g", "x", "y"]
+    assert rows[0] == ["variant", "hinges.width_um", "layout.scale", "status", "feasible", "f", "g", "a", "y"]
+    assert b"\r" not in files["sweep.csv"] and files["sweep.csv"].endswith(b"\n")
     assert rows[1] == ["s0", "3", "1.5", "passed", "yes", "2.5", "0.5", "7", ""]
     assert rows[2] == ["s1", "4", "", "passed", "no", "1.0", "3.0", "", ""]
     assert rows[3][4] == "no" and rows[4][3:5] == ["failed", "no"] and rows[5][4:] == ["no", "", "0.0", "", "a"]
@@ -223,10 +224,14 @@ def test_sweep_without_a_feasible_variant_or_the_figure_says_so():
     from memsyn_cli import sweep
     from memsyn_cli.spec.sweep import SweepSpec
 
-    sw = SweepSpec(grid={"hinges.width_um": [3, 4]}, objective={"maximize": "area"})
+    sw = SweepSpec(grid={"hinges.width_um": [3, 4]}, objective={"maximize": "area", "constraints": {"f": {"max": 5}}})
     plan = SimpleNamespace(name="s", file="s.yaml", sweep=sw, variants=[None] * 2)
     rs = [_result(0, "passed", figures={"f": 1.0}), _result(1, "failed", figures={"f": 2.0})]
     rec, _ = sweep.report(plan, rs)
+    assert rec["objective"] == {"maximize": "area", "constraints": {"f": {"max": 5.0}}}
+    for k in (0, 1):  # the figure exists in a passed, or a failed, variant: no note
+        has = [_result(i, s, figures={"f": 9.0, **({"area": 1.0} if i == k else {})}) for i, s in enumerate(("passed", "failed"))]
+        assert "note" not in sweep.report(plan, has)[0]
     assert rec["best"] is None and rec["best_value"] is None and rec["best_params"] is None and rec["feasible"] == 0
     assert rec["note"] == "'area' is not a result figure of these designs"
     assert sweep.line(rec) == "sweep s: 2 variants, 0 feasible; no feasible variant to maximize area ('area' is not a " \
