@@ -54,39 +54,9 @@ def corot64():
 
 def opensees64():
     """The same arc, 64 corotational elasticBeamColumn elements, 10 load steps of Newton."""
-    import ctypes
-    import importlib.util
-    import os
+    from bench_mechanics import _opensees_cantilever
 
-    spec = importlib.util.find_spec("openseespylinux")
-    if spec is None:
-        raise ImportError("openseespy")
-    lib = os.path.join(spec.submodule_search_locations[0], "lib")
-    for name in ("libquadmath.so.0", "libgfortran.so.4", "libblas.so.3", "liblapack.so.3", "libgomp.so.1"):
-        if os.path.exists(os.path.join(lib, name)):  # its wheel ships them but does not find them itself
-            ctypes.CDLL(os.path.join(lib, name), mode=ctypes.RTLD_GLOBAL)
-    import openseespylinux.opensees as ops
-
-    ops.wipe()
-    ops.model("basic", "-ndm", 2, "-ndf", 3)
-    for i, (x, y) in enumerate(MESH.X):
-        ops.node(i + 1, float(x), float(y))
-    ops.fix(1, 1, 1, 1)
-    ops.geomTransf("Corotational", 1)
-    for e in range(MESH.elements):
-        ops.element("elasticBeamColumn", e + 1, e + 1, e + 2, float(MESH.EA[e]), 1.0, float(MESH.EI[e]), 1)
-    ops.timeSeries("Linear", 1)
-    ops.pattern("Plain", 1, 1)
-    ops.load(len(MESH.X), 0.0, 0.0, 1.0e5)
-    ops.system("BandGeneral")
-    ops.numberer("Plain")
-    ops.constraints("Plain")
-    ops.test("NormDispIncr", 1e-12, 30, 0)
-    ops.algorithm("Newton")
-    ops.integrator("LoadControl", 0.1)
-    ops.analysis("Static")
-    ops.analyze(10)
-    return [ops.nodeDisp(len(MESH.X), k) for k in (1, 2, 3)]
+    return _opensees_cantilever(MESH, (0.0, 0.0, 1.0e5))
 
 
 def continuum_fourbar():
