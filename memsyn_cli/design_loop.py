@@ -55,10 +55,6 @@ from memsyn_cli.layout import build
 from memsyn_cli.prb import PrbLinkage
 from memsyn_cli.spec.base import Strict
 
-# hinge variants the loop may try when the spec leaves hinges.sweep_deg alone, the one that keeps its centre
-# best first (the longer sweep: a smaller arc for the same profiles, stiffer in translation); the semicircle
-# where it does not fit (a variant failing a check no scale mends is dropped for every scale)
-SWEEPS_DEG = (220.0, 180.0)
 COARSE_TOL_UM = 0.05  # judging fit needs no 10 nm arcs; the drawn layout does
 
 
@@ -186,7 +182,7 @@ def variants(hspec) -> list[tuple]:
     its centre best first: the arc's sweeps (unless hinges.sweep_deg is given), then every other hinge type
     memsyn_cli.hinges.substitute knows that hinges.type allows, each sized as the substitution sizes it."""
     sweeps = ((float(hspec.sweep_deg),) if "sweep_deg" in hspec.model_fields_set
-              else tuple(dict.fromkeys((*SWEEPS_DEG, float(hspec.sweep_deg)))))
+              else tuple(dict.fromkeys((*substitute.SWEEPS_DEG, float(hspec.sweep_deg)))))
     types = [t for t in substitute.HINGE_TYPES if hspec.type in ("auto", t)]
     arc = (("type", "arc"),) if len(types) > 1 else ()  # which type, where the substitution could choose another
     out = [(("sweep_deg", w), *arc) for w in sweeps] if "arc" in types or not types else []

@@ -37,8 +37,9 @@ def device(mu: float, arcs=FULL):
     body, the socket on the ground; its rotation driven (the driver's multiplier is the torque)."""
     beam, J, K = hinge()
     ps = ct.PinSocket("J", 0, fr.GROUND, tuple(J), RP, RP + GAP, arcs, mu, float(K[1, 1]))
-    dev = fr.Device(fr.Bodies(np.array([J])), [fr.BeamLink("J", cr.mesh(beam, 32), fr.GROUND, 0)],
-                    [fr.joint_rotation("J", fr.GROUND, 0)], [ps])
+    bodies = fr.Bodies(np.array([J]))
+    dev = fr.Device(bodies, [fr.BeamLink("J", cr.mesh(beam, 32), fr.GROUND, 0)],
+                    [fr.joint_rotation("J", fr.GROUND, 0)], ct.Pairs(bodies, [ps]))
     return dev, J, K
 
 

@@ -87,6 +87,7 @@ def test_explicit_scale_on_positions_says_so(cli, tmp_path):
     spec = tmp_path / "scaled.yaml"
     body = yaml.safe_load(_tiny("guidance_5pose.yaml", 0.5).replace("scale: auto", "scale: 2"))
     body["synthesis"].update(max_position_error_um=5.0, max_angle_error_deg=1.2)  # the note, not the budget, here
+    body["validation"] = {"modal": False}  # the half-size poses' parasitic mode is 2.9x the mechanism's: not this test's
     spec.write_text(yaml.safe_dump(body))
     code, out, _ = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json")
     assert code == 0, out

@@ -39,6 +39,10 @@ from memsyn_cli.mechanics.report import joint_mechanics
 from memsyn_cli.prb import PrbLinkage
 
 CENTRE_TOL_UM = 0.1
+# arc sweeps the design loop may try when the spec leaves hinges.sweep_deg alone, the one that keeps its centre
+# best first (the longer sweep: a smaller arc for the same profiles, stiffer in translation); the semicircle
+# where it does not fit (a variant failing a check no scale mends is dropped for every scale)
+SWEEPS_DEG = (220.0, 180.0)
 HINGE_TYPES = ("arc", "multi-beam")  # the hinge types this module can size, place and draw (spec hinges.type; the loop tries each)
 LEAF_HALF_ANGLE_DEG = 45.0  # a multi-beam hinge's leaves lie at ±45° about n: 90° apart, equally stiff every way
 LEAF_SWEEP_DEG = 2.0  # each leaf a shallow arc (the validation meshes arcs): 2° bows it L/229, keeping its axial stiffness

@@ -34,35 +34,12 @@ from typing import Callable
 
 import numpy as np
 
-from memsyn_cli.spec.base import Strict
+from memsyn_cli.kinematics.compensation import Compensation  # noqa: F401  (design.json reads it from here too)
 
 MAX_ITERATIONS = 8  # validations one compensation run may spend
 MAX_STEP_DEG = 10.0  # largest change of a target angle in one iteration (the secant model is local)
 STALL = 0.8  # the residual must fall below this fraction of the best so far, or the iteration counts as stalled
 STALLS = 2  # this many stalled iterations in a row end the run
-
-
-class Compensation(Strict):
-    """design.json `compensation`: what the compliance-compensated synthesis did."""
-
-    method: str = "broyden-secant on the target output angles, exact Freudenstein each iteration"
-    scale: float  # the drawn scale it ran at
-    sweep_deg: float  # the hinge variant it ran with
-    iterations: int  # validations run by the compensation (the uncompensated one not counted)
-    residual_deg: list[float]  # max |device error at the precision points| per validation, uncompensated first
-    target_error_deg: list[float]  # the validation's target_error_deg_max per validation, uncompensated first
-    correction_deg: list[float]  # final δ_k: the synthesis's output targets minus the spec's, per precision pair
-    pairs_deg: list[list[float]]  # the precision pairs the drawn linkage is synthesised through [[φ, ψ+δ], ...]
-    lengths_um: dict[str, float]  # the compensated linkage's links (undrawn, scale 1)
-    K: list[float]  # its Freudenstein coefficients (R for the platform, the seed's Eq. (6))
-    jacobian: list[list[float]]  # the final secant Jacobian ∂e/∂δ over the free pairs (σ·I + compliance)
-    # position tasks (memsyn_cli.kinematics.compensate_positions): the shifted targets and their shifts
-    targets: list[list[float]] = []  # per pose [x µm, y µm, θ °] / per path point [x µm, y µm] the linkage passes
-    # (the shifted targets where the re-synthesis is exact, its nearest pose elsewhere)
-    correction_um: list[list[float]] = []  # per pose / point: the synthesis's target minus the spec's (µm)
-    freedoms: dict = {}  # the free choices kept through the run (pivots, circle points)
-    applied: bool  # whether the drawn device is the compensated one
-    stop: str  # why the iteration stopped
 
 
 @dataclass(frozen=True)

@@ -122,7 +122,7 @@ class PoseProblem:
         return out.ravel()
 
     def record(self, it, kin, scale: float, sweep: float, stop: str):
-        from memsyn_cli.kinematics.compensate import Compensation
+        from memsyn_cli.kinematics.compensation import Compensation
 
         x = it.x if kin is not None else np.zeros(len(self.free))
         tg = self.shifted(x)
@@ -181,7 +181,7 @@ class _Sizing:
     """The hinges as the design loop first sizes and places them (its first sweep, no re-sizing)."""
 
     def __init__(self, spec):
-        from memsyn_cli.design_loop import SWEEPS_DEG
+        from memsyn_cli.hinges.substitute import SWEEPS_DEG
         from memsyn_cli.mechanics.materials import resolve
 
         self.spec, self.material = spec, resolve(spec.material)

@@ -122,7 +122,7 @@ def build(prb: PrbLinkage, hinges: list[Hinge], material, depth_um: float, vspec
             path += [fr.point_along(f"{d[2]}.x", index[d[1]], xy, 0.0),
                      fr.point_along(f"{d[2]}.y", index[d[1]], xy, math.pi / 2)]
     contacts = ct.contacts_of(index, hinges, spec, process) if spec is not None else []
-    device = fr.Device(bodies, beams, drivers, contacts)
+    device = fr.Device(bodies, beams, drivers, ct.Pairs(bodies, contacts) if contacts else None)
     return Model(prb, hinges, names, index, bodies, kin, device, drivers, torque, path)
 
 

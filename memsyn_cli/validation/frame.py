@@ -26,7 +26,7 @@ N ∇h + τ ∇s with their Hessians to the bodies' rows; the active set is re-c
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -231,15 +231,14 @@ class Device:
     bodies: Bodies
     beams: list[BeamLink]
     drivers: list[Constraint]
-    contacts: list = field(default_factory=list)  # memsyn_cli.validation.contact.PinSocket: bearing pins
+    pairs: object = None  # memsyn_cli.validation.contact.Pairs of the bearing pins (built there: it depends on this module)
+
+    @property
+    def contacts(self) -> list:
+        """The bearing pins (memsyn_cli.validation.contact.PinSocket), none without pairs."""
+        return self.pairs.contacts if self.pairs is not None else []
 
     def __post_init__(self):
-        if self.contacts:
-            from memsyn_cli.validation import contact as ct
-
-            self.pairs = ct.Pairs(self.bodies, self.contacts)
-        else:
-            self.pairs = None
         nb = self.bodies.n
         X, owner, free, E_a, E_b, slices, meshes = [], [], [], [], [], [], []
         nfree = 0
