@@ -289,7 +289,13 @@ def targets(spec, kinematics: dict, m: Model, r: Roles, scale: float, samples: l
             mid = 0.5 * (fmap.phis + fmap.phif)
             phi = phi0 + t
             phi = phi + 2 * np.pi * np.round((mid - phi) / (2 * np.pi))
-            return _wrap_deg(psi - fmap.psi_of_phi(phi)), None
+            # the spec's function only inside its own x range: the range margin beyond it judges strain and
+            # contact, not the target (a function need not be defined there: x**1.5 below x = 0)
+            lo, hi = sorted((fmap.phis, fmap.phif))
+            inside = (phi >= lo - 1e-9) & (phi <= hi + 1e-9)
+            err = np.full(len(phi), np.nan)
+            err[inside] = _wrap_deg(psi[inside] - fmap.psi_of_phi(phi[inside]))
+            return err, None
         pairs = np.radians(np.asarray(syn.precision_pairs_deg, float))
         err = nan.copy()
         for k, i in enumerate(at_conf):
