@@ -42,6 +42,14 @@ def validate(name: str):
     return v(d.prb, d.hinges, mat, spec.process, d.kinematics, spec, d.scale)
 
 
+def modes(name: str):
+    """The drawn device's modes (memsyn_cli.validation.modal), its links' bodies from the written layout."""
+    from memsyn_cli.validation import modal
+
+    spec, d, mat = staged(name)
+    return modal.of_device(d.prb.scaled(d.scale), d.hinges, modal.link_polygons(d.layout), spec, mat)
+
+
 def continuum_hinge():
     from memsyn_cli.validation.continuum import hinge_linear
 
@@ -89,6 +97,10 @@ CASES = [
     Case(name="validation.platform", run=lambda: validate("platform_3dof"), target_s=1.0, repeat=3,
          setup=lambda: staged("platform_3dof"),
          note=lambda v: f"{v.steps} steps, target err {v.target_error_deg_max:.2f}°, M {v.path_error_um_max:.1f} µm"),
+    *[Case(name=f"validation.modes ({n})", run=lambda n=n: modes(n), target_s=1.0, repeat=3,
+           setup=lambda n=n: staged(n),
+           note=lambda m: f"mechanism {m.mechanism_mode_Hz:.4g} Hz, parasitic ×{m.parasitic_ratio:.3g}, "
+                          f"Rayleigh {m.rayleigh_Hz or 0:.4g} Hz") for n in ("fourbar_function", "platform_3dof")],
     Case(name="validation.continuum_hinge_11kdof", run=continuum_hinge, target_s=1.0, repeat=3,
          note=lambda h: f"{h.dofs} dofs, k/k_beam = {h.stiffness_uNum_per_rad / (169e3 * 50 * 8 / 12 / (math.pi * 100)):.6f}"),
     Case(name="validation.corotational_64el_10steps", run=corot64, repeat=20, peer=opensees64, peer_name="OpenSeesPy",
