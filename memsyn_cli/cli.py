@@ -73,12 +73,14 @@ def export(design: Path = typer.Argument(..., help="A design.json written by `me
            report: bool = typer.Option(False, "--report", help="Write report.html (self-contained) and motion.gif."),
            oas: bool = typer.Option(False, "--oas", help="Write mask.oas (OASIS, 1 nm grid)."),
            svg: bool = typer.Option(False, "--svg", help="Write mask.svg (a picture of the mask)."),
+           model: bool = typer.Option(False, "--model", help="Write model.json (load over the motion, effective "
+                                      "stiffness and inertia, modes, actuator gain)."),
            dxf_version: str = typer.Option("R2010", "--dxf-version", help="R2010 (default) or R12."),
            out: Optional[Path] = typer.Option(None, "-o", "--out", help="Output folder (default: beside DESIGN.json).")):
     """Re-export masks and previews from a saved design, without re-synthesis."""
     from memsyn_cli.commands.export import export_design
 
-    raise typer.Exit(export_design(design, dxf, gds, png, dxf_version, out, report, oas=oas, svg=svg))
+    raise typer.Exit(export_design(design, dxf, gds, png, dxf_version, out, report, oas=oas, svg=svg, model=model))
 
 
 @app.command()

@@ -10,7 +10,7 @@ from memsyn_cli.commands import error
 
 
 def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str, out: Path | None,
-                  report: bool = False, oas: bool = False, svg: bool = False) -> int:
+                  report: bool = False, oas: bool = False, svg: bool = False, model: bool = False) -> int:
     from memsyn_cli.design import load
     from memsyn_cli.errors import InputError
     from memsyn_cli.export.dxf import VERSIONS
@@ -22,8 +22,12 @@ def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str,
         design = load(path)
     except InputError as err:
         return error(err)
-    chosen = (("dxf", dxf), ("gds", gds), ("oas", oas), ("svg", svg), ("png", png), ("gif", report), ("html", report))
+    chosen = (("dxf", dxf), ("gds", gds), ("oas", oas), ("svg", svg), ("png", png), ("gif", report), ("html", report),
+              ("model", model))
     formats = [f for f, on in chosen if on] or ["dxf", "gds", "oas", "svg", "png"]
+    if model and design.validation is None:
+        return error(f"{path}: the design has no validation; model.json is what the validation measured "
+                     "(run `memsyn validate` on it first)", 1)
     masks = set(formats) & {"dxf", "gds", "oas", "svg"}
     if design.layout is None and masks:
         return error(f"{path}: the design has no layout (its hinges did not fit); nothing to export as a mask", 1)

@@ -39,7 +39,7 @@ from memsyn_cli.errors import InputError, OutputError
 from memsyn_cli.export.pictures import method_figures as _figures  # noqa: F401  (export/report.py's name for it)
 from memsyn_cli.limits import GDS_LIMIT_UM  # (layout/build.py has taken it from here: kept importable)
 
-FORMATS = ("json", "dxf", "gds", "oas", "svg", "png", "html", "gif")  # png: the pictures, and with them motion.gif and report.html
+FORMATS = ("json", "dxf", "gds", "oas", "svg", "png", "html", "gif", "model")  # png: the pictures, and with them motion.gif and report.html; model: model.json
 MARKER = ".memsyn"  # in every folder memsyn makes; its JSON says who made it and from what input
 Writer = Union[bytes, Callable[[Path], None]]  # the file's bytes, or a function that writes it at a path
 Writers = dict[str, Writer]
@@ -425,6 +425,10 @@ def design_writers(design, formats, dxf_version: str = "R2010") -> Writers:
         if "gds" in formats and (err := gds_range_error(design.layout)):  # before any file is written
             raise err
         w.update(mask.writers(design, formats, dxf_version))  # mask.gds/.oas/.dxf/.svg/.lyp
+    if "model" in formats and design.validation is not None:
+        from memsyn_cli.export import behaviour
+
+        w["model.json"] = lambda p: behaviour.write(design, p)
     if "png" in formats:
         if design.prb is not None:
             from memsyn_cli.export import preview
