@@ -44,3 +44,17 @@ def test_model_needs_a_validation(written, tmp_path):
     p.write_text(bare.to_json())
     assert export_design(p, False, False, False, "R2010", tmp_path, model=True) == 1
     assert not (tmp_path / "model.json").exists()
+
+
+def test_modes_picture_shows_what_its_legend_lists(written):
+    """modes.png: every legend entry on screen, axis labels, one panel per stored shape; the mechanism
+    mode's links move (its shape is not the rest state)."""
+    from memsyn_cli.export import modes_plot
+    from tests.pictures import check_figure
+
+    d, _ = written
+    fig = modes_plot.draw(d)
+    assert check_figure(fig, "modes.png") == []
+    assert len(fig.axes) == len(d.modal.shapes) == 3
+    moved = max(abs(v) for b in d.modal.shapes[0]["bodies"].values() for v in b[:2])
+    assert moved > 0.05

@@ -438,7 +438,10 @@ def design_writers(design, formats, dxf_version: str = "R2010") -> Writers:
             from memsyn_cli.export import validation_plot
 
             w["validation.png"] = lambda p: validation_plot.draw(design, p)
-        from memsyn_cli.export import search_plot
+        from memsyn_cli.export import modes_plot, search_plot
+
+        if modes_plot.drawable(design):
+            w["modes.png"] = lambda p: modes_plot.draw(design, p)
 
         if search_plot.drawable(design):
             w["search.png"] = lambda p: search_plot.draw(design, p)

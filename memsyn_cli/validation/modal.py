@@ -180,6 +180,15 @@ class DeviceModes(Strict):
     effective_stiffness: float | None  # Σ kⱼ (dθⱼ/dφ)² of the PRB springs, µN·µm/rad (one input only)
     effective_inertia: float | None  # Σ m v_G² + I_G ω² per unit input rate, kg·µm² (one input only)
     rayleigh_Hz: float | None  # √(K_eff/I_eff)/2π: the PRB's own estimate of the mechanism mode
+    # the first SHAPES mode shapes, for pictures: each link's (u_x, u_y, θ) about its reference point and every
+    # beam node's (u_x, u_y), scaled so that the largest displacement of the device is 1 (θ in rad per that)
+    shapes: list[dict] = []
+    refs_um: dict[str, tuple[float, float]] = {}  # each link's reference point (drawn frame)
+    nodes_um: list[tuple[float, float]] = []  # the beam nodes at rest, in the device's order
+    beam_nodes: dict[str, list[int]] = {}  # joint -> its beams' node index ranges [start, stop) (flattened pairs)
+
+
+SHAPES = 3  # mode shapes kept for pictures
 
 
 def rigid_bodies(names: list[str], polygons: dict, depth_um: float, density: float) -> dict[int, Rigid]:
@@ -228,7 +237,27 @@ def device_modes(model, polygons: dict, depth_um: float, *, inputs: tuple[str, .
     return DeviceModes(frequencies_Hz=f, kinds=kinds, mechanism_share=share, mechanism_mode_Hz=fm,
                        parasitic_mode_Hz=fp, parasitic_ratio=(fp / fm) if fp else None,
                        effective_stiffness=None if Keff is None else float(Keff), effective_inertia=Ieff,
-                       rayleigh_Hz=fr_)
+                       rayleigh_Hz=fr_, **_shapes(model, md))
+
+
+def _shapes(model, md: Modes) -> dict:
+    """The first SHAPES mode shapes as DeviceModes stores them (the largest node or body-point motion 1)."""
+    dev = model.device
+    G = node_map(dev)
+    shapes = []
+    for k in range(min(SHAPES, md.shapes.shape[1])):
+        phi = md.shapes[:, k]
+        U = (G @ phi).reshape(-1, 3)
+        big = float(np.max(np.hypot(U[:, 0], U[:, 1]))) or 1.0
+        bodies = {n: (phi[3 * i:3 * i + 3] / big).tolist() for n, i in model.index.items()}
+        shapes.append({"bodies": bodies, "nodes": (U[:, :2] / big).round(9).tolist()})
+    starts, n0 = {}, 0
+    for bl in dev.beams:
+        n = len(bl.mesh.X)
+        starts.setdefault(bl.joint, []).extend([n0, n0 + n])
+        n0 += n
+    return {"shapes": shapes, "refs_um": {n: tuple(map(float, model.bodies.refs[i])) for n, i in model.index.items()},
+            "nodes_um": [tuple(map(float, x)) for x in dev.X], "beam_nodes": starts}
 
 
 def mode_check(dm: DeviceModes, min_ratio: float):
