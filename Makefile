@@ -23,7 +23,7 @@ dev: $(VENV)/.installed-dev
 
 demo: $(VENV)/.installed
 	$(BIN)/memsyn synth specs/platform_3dof.yaml -o $(OUT)/
-	@echo "outputs: $(OUT)/platform-3dof/ (design.json, mask.gds/.oas/.dxf/.svg/.lyp, manifest.json, preview.png, validation.png, report.html)"
+	@echo "outputs: $(OUT)/platform-3dof/ (design.json, mask.gds/.oas/.dxf/.svg/.lyp, manifest.json, preview.png, validation.png, search.png, modes.png, function.png, motion.gif, report.html)"
 
 # pytest exits 5 when it collects no test: that is a failure of the suite, say so. The test files
 # run on every core (pytest-xdist; a file's tests stay together, so its module fixtures are made once).
