@@ -30,7 +30,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 
 from memsyn_cli.spec.base import Strict
 from memsyn_cli.validation import frame as fr
@@ -158,6 +157,8 @@ def modes(device: fr.Device, rigid: dict[int, Rigid], density: float = SILICON_D
     M = np.einsum("eai,eab,ebj->ij", Ge, me, Ge)
     for b, r in rigid.items():
         M[3 * b:3 * b + 3, 3 * b:3 * b + 3] += body_mass(r, device.bodies.refs[b])
+    import scipy.linalg  # here: design.json readers import this module for its record only
+
     count = min(count, device.nq)
     w2, V = scipy.linalg.eigh(K, M, subset_by_index=[0, count - 1])
     return Modes(np.sqrt(np.maximum(w2, 0.0)) / (2 * math.pi), V, K, M)
@@ -211,9 +212,11 @@ def device_modes(model, polygons: dict, depth_um: float, *, inputs: tuple[str, .
     drivers = [fr.joint_rotation(j, idx(prb.joints[j].links[0]), idx(prb.joints[j].links[1])) for j in inputs]
     D = model.kin.jacobian(q0, drivers)  # (3nb, inputs): the PRB's body velocities per unit input rate
     Mb = md.M[:3 * nb, :3 * nb]
-    Q, _ = np.linalg.qr(scipy.linalg.sqrtm(Mb).real @ D)  # an orthonormal basis of the motion (mass metric)
+    import scipy.linalg
+
+    S = scipy.linalg.sqrtm(Mb).real  # the mass metric's square root
+    Q, _ = np.linalg.qr(S @ D)  # an orthonormal basis of the PRB motion in that metric
     share = []
-    S = scipy.linalg.sqrtm(Mb).real
     for k in range(md.shapes.shape[1]):
         v = S @ md.shapes[:3 * nb, k]
         n2 = float(v @ v)
