@@ -48,6 +48,7 @@ from pydantic import Field
 
 from memsyn_cli import scale as scales
 from memsyn_cli.checks import Check, check
+from memsyn_cli.design_limits import advice, limit
 from memsyn_cli.hinges import substitute
 from memsyn_cli.hinges.model import Hinge
 from memsyn_cli.kinematics import compensate as comp_
@@ -946,86 +947,4 @@ def _remedies(prb, spec, material, cands, s: float, angles: bool, best: _Judged)
                    + ("fits" if ok else "does not fit either"))
     else:
         out.append(f"the beam is already the process's thinnest line ({process.min_line_um:g} µm)")
-    return "; ".join(out)
-
-
-DEAD_POINT_DEG = 20.0  # links at a moving joint this close to collinear: the device stretches its hinges there
-
-
-def collinearity_deg(prb: PrbLinkage) -> tuple[float, str]:
-    """How close the links at a joint come to lying in line over the motion (0: a dead point), and where."""
-    worst, where = 90.0, ""
-    for j, joint in prb.joints.items():
-        la, lb = joint.links
-        if prb.links[la].ground or prb.links[lb].ground:
-            continue
-        for conf in prb.configurations + prb.motion:
-            J = np.asarray(conf[j])
-            vs = []
-            for link in (la, lb):
-                other = next((n for n in prb.nodes(link) if n != j and n in conf), None)
-                if other is not None:
-                    vs.append(np.asarray(conf[other]) - J)
-            if len(vs) == 2 and all(np.hypot(*v) > 0 for v in vs):
-                c = abs(float(vs[0] @ vs[1])) / (np.hypot(*vs[0]) * np.hypot(*vs[1]))
-                a = math.degrees(math.acos(min(1.0, c)))
-                if a < worst:
-                    worst, where = a, j
-    return worst, where
-
-
-def limit(prb: PrbLinkage, j: _Judged, material) -> str:
-    """What limits a validated candidate that misses its budget, in words: strain, a closing gap
-    (translational compliance), a dead point, or the hinges' compliance at large; with the joint that the
-    joint forces pull apart most (how far, its hinge's radius) and the linkage's worst transmission."""
-    v, failed = j.validation, {c.name for c in j.checks if not c.passed}
-    out = []
-    if "validation-converged" in failed:
-        out.append("the device stops following its linkage inside the range (a snap or a locked joint)")
-    if "validation-strain" in failed:
-        hv = max(v.hinges, key=lambda h: h.peak_strain)
-        out.append(f"strain: {hv.peak_strain:.3%} at joint {hv.joint} under the joint forces (limit "
-                   f"{material.strain_limit:.2%}), after re-sizing the beams")
-    if "validation-contact" in failed:
-        out.append("translational compliance: the hinges translate under the joint forces until a pin meets "
-                   "its socket" + (f" (joint {v.contact.joint})" if v.contact else ""))
-    if "validation-target" in failed:
-        a, where = collinearity_deg(prb)
-        if a < DEAD_POINT_DEG:
-            out.append(f"a dead point: the links at joint {where} come within {a:.1f}° of collinear in the motion, "
-                       "where the device stretches its hinges instead of following the linkage")
-        else:
-            out.append("translational compliance: the device departs from its linkage by "
-                       f"{getattr(v, 'function_error_deg_max', None) or 0:.3g}° as its hinges translate under the "
-                       "joint forces")
-    if v.hinges:
-        hv = max(v.hinges, key=lambda h: h.joint_separation_um_max)
-        h = next((h for h in j.hinges if h.joint == hv.joint), None)
-        radius = f" (its hinge arc R {h.beam.radius_um:.0f} µm, gap {h.gap_um:.1f} µm)" if h is not None else ""
-        a, where = collinearity_deg(prb)
-        out.append(f"joint {hv.joint} drifts most: its pin moves {hv.joint_separation_um_max:.2f} µm off its socket's "
-                   f"centre{radius}; the links at joint {where} come within {a:.1f}° of collinear "
-                   f"(the transmission angle there falls to {a:.1f}°)")
-    return "; ".join(out) or ", ".join(j.failed())
-
-
-def advice(spec, j: _Judged) -> str:
-    """What the user could change, for a validated design that misses its budget (each names its spec key)."""
-    out = []
-    fs = getattr(spec.synthesis, "function", None)
-    if fs is not None and not fs.searched:
-        out.append("leave the start angles free (synthesis.function.phi_span_deg/psi_span_deg without the "
-                   "start), so that the search may choose a linkage further from its dead points")
-    if spec.process.min_trench_um is None and spec.process.trench_um > spec.process.min_line_um:
-        out.append(f"a shallower etch or DRIE (process: the trench {spec.process.trench_um:g} µm sets the pins, "
-                   "clearances and so the hinge radius; a smaller arc keeps its centre better)")
-    if spec.design.max_die_um is not None:
-        out.append("a larger design.max_die_um (a larger device has smaller joint forces)")
-    elif spec.layout.scale != "auto":
-        out.append("layout.scale: auto (a larger device has smaller joint forces)")
-    budget = getattr(j.validation, "budget", {}) or {}
-    if budget:
-        out.append("a looser budget (" + ", ".join(f"{k} {v:g}" for k, v in budget.items()) + ")")
-    if "multi-beam" not in substitute.HINGE_TYPES:
-        out.append("hinges that keep their centre better (issue 19's multi-beam hinges are not drawn yet)")
     return "; ".join(out)
