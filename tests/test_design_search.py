@@ -205,3 +205,25 @@ def test_every_hinge_type_the_substitution_knows_is_a_variant(monkeypatch):
     assert [dict(v).get("type") for v in variants(HingeDesignSpec())] == ["arc", "arc", "multi-beam"]
     assert variants(HingeDesignSpec(type="multi-beam")) == [(("type", "multi-beam"),)]
     assert [dict(v).get("type") for v in variants(HingeDesignSpec(type="arc"))] == [None, None]
+
+
+def test_the_failure_advice_names_the_hinge_keys_that_apply():
+    """A device whose pin meets its socket, drawn with arcs: the advice names hinges.type and hinges.contact;
+    with both already chosen it names neither (design_limits.advice)."""
+    from pathlib import Path
+    from types import SimpleNamespace
+
+    import yaml
+
+    from memsyn_cli import api
+    from memsyn_cli.checks import check
+    from memsyn_cli.design_limits import advice
+
+    data = yaml.safe_load((Path(__file__).parents[1] / "specs" / "fourbar_function.yaml").read_text())
+    j = SimpleNamespace(checks=[check("validation-contact", False, "closes")], validation=SimpleNamespace(budget={}))
+    arc = api.spec_from_dict({**data, "hinges": {"type": "arc"}})
+    text = advice(arc, j)
+    assert "hinges.type: auto or multi-beam" in text and "hinges.contact: bearing" in text
+    chosen = api.spec_from_dict({**data, "hinges": {"type": "auto", "contact": "bearing"}})
+    text = advice(chosen, j)
+    assert "hinges.type" not in text and "hinges.contact" not in text
