@@ -309,3 +309,24 @@ def test_the_drawn_device_conserves_energy_while_its_pin_bears(log10):
         errs.append((W - m.device.energy(s[-1].state) - D) / W)
     assert abs(errs[1]) <= 5e-4 and errs[0] / errs[1] >= 3.5
     assert abs(4 * errs[1] - errs[0]) / 3 <= 5e-5
+
+
+def test_validation_png_shows_where_and_how_hard_the_pins_bear(log10, tmp_path):
+    """With bearing pins validation.png gains a row: the contact force and the contact angle of every pin that
+    bears, each legend entry on screen (tests/pictures.check_figure); without bearing, no such row."""
+    from memsyn_cli.export import validation_plot
+    from tests.pictures import check_figure
+
+    spec, design = log10
+    v = validated(spec, design, "bearing")
+    d = design.model_copy(update={"validation": v})
+    fig = validation_plot.draw(d, tmp_path / "validation.png")
+    titles = [ax.get_title() for ax in fig.axes]
+    assert "bearing pins: how hard they bear" in titles and "bearing pins: where they bear" in titles
+    from types import SimpleNamespace
+
+    rows = SimpleNamespace(axes=[ax for ax in fig.axes if "bearing pins" in ax.get_title()])
+    assert check_figure(rows, "validation.png") == []  # the bearing row (the panels above have their own tests)
+    plain = validation_plot.draw(design.model_copy(update={"validation": validated(spec, design, "forbidden")}),
+                                 tmp_path / "plain.png")
+    assert not any("bearing" in ax.get_title() for ax in plain.axes)

@@ -4,7 +4,9 @@
   the device; its error against the PRB (and against the target) on a second axis;
 - actuator load vs input: the device against the PRB springs' Σ kⱼ θⱼ ∂θⱼ/∂u;
 - the device drawn undeformed (grey) and deformed at the two extreme steps;
-- strain along each beam at its worst step, with the material limit.
+- strain along each beam at its worst step, with the material limit;
+- with bearing pins (hinges.contact: bearing), where and how hard each pin bears over the motion: its contact
+  force, and the angle on its socket where it bears.
 """
 
 from __future__ import annotations
@@ -25,11 +27,12 @@ def _moved(poly: np.ndarray, pose, ref) -> np.ndarray:
     return ref + np.array([ux, uy]) + d @ np.array([[c, s], [-s, c]])
 
 
-def draw(design, path) -> None:
+def draw(design, path):
     v = design.validation
-    fig = figure(figsize=(13, 9.5), dpi=110)
-    axs = fig.subplots(2, 2)
     c = v.curves
+    bearing = {j: b for j, b in (c.get("bearing") or {}).items() if max(b["force_uN"], default=0.0) > 0}
+    fig = figure(figsize=(13, 14 if bearing else 9.5), dpi=110)
+    axs = fig.subplots(3 if bearing else 2, 2)
     x = np.asarray(c["input_deg"])
     inside = np.asarray(c["in_motion"], bool)
     lo, hi = v.motion_range_deg
@@ -126,8 +129,32 @@ def draw(design, path) -> None:
     ax.set_ylabel("peak strain in the section (%)")
     ax.set_title("strain along each beam at its worst step (axial + bending)", fontsize=10)
     ax.legend(fontsize=8, loc="best")
+    if bearing:
+        _bearing(axs[2], x, bearing, lo, hi)
     fig.suptitle(f"{design.name}: kinetostatic validation ({v.method}, {v.steps} steps); "
                  f"min gap {v.min_gap_um:.2f} µm" + (f", contact at {v.contact.joint}" if v.contact else ""),
                  fontsize=11)
     fig.tight_layout()
     fig.savefig(path)
+    return fig
+
+
+def _bearing(axs, x, bearing: dict, lo: float, hi: float) -> None:
+    """Where and how hard each bearing pin bears over the motion: its contact force (normal and friction) and
+    the angle on its socket of the contact point, at the steps where it bears."""
+    ax, bx = axs
+    for k, (joint, b) in enumerate(bearing.items()):
+        col = f"C{k}"
+        ax.plot(x, np.asarray(b["force_uN"], float), "-", color=col, lw=1.6, label=f"{joint}: contact force")
+        ax.plot(x, np.abs(np.asarray(b["friction_uN"], float)), ":", color=col, lw=1.2, label=f"{joint}: friction")
+        on = np.asarray(b["force_uN"], float) > 0
+        ang = np.array([np.nan if a is None else a for a in b["angle_deg"]], float)
+        bx.plot(x[on], ang[on], "o", color=col, ms=3, label=f"{joint}: where it bears")
+    for a in (ax, bx):
+        a.axvspan(lo, hi, color="0.93", zorder=0)
+        a.set_xlabel("input rotation from the drawn configuration (°)")
+        a.legend(fontsize=8, loc="best")
+    ax.set_ylabel("pin on socket (µN)")
+    ax.set_title("bearing pins: how hard they bear", fontsize=10)
+    bx.set_ylabel("contact angle on the socket (°, from +x)")
+    bx.set_title("bearing pins: where they bear", fontsize=10)
