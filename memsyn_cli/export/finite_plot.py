@@ -156,12 +156,17 @@ def guidance_figure(design, path=None):
 
 
 def _moved(ax, given, kin) -> None:
-    """Four poses: the spec's fixed pivots, and the arrow to where the centre-point curve put them."""
+    """Four poses: the spec's fixed pivots, and the arrow to the pivot drawn. That is the given one snapped onto
+    the centre-point curve when the search drew the candidate ranked first for it; else another candidate's,
+    and the label says so (the arrow's length is the distance named)."""
     moved = kin.get("center_points_snapped_um") or []
     for k, (g, m) in enumerate(zip(given, moved)):
         w = kin["dyads"][k]["center_um"]
+        d = float(np.hypot(w[0] - g[0], w[1] - g[1]))
+        how = ("snapped onto the curve" if abs(d - m) <= 1e-6 * max(1.0, d) else
+               f"another candidate (snapped: {m:.3g} µm)")
         ax.plot(*g, "x", color="tab:red", ms=8, mew=1.6, ls="none",
-                label=f"given fixed pivot {k + 1} ({g[0]:g}, {g[1]:g}) µm: moved {m:.3g} µm onto the curve")
+                label=f"given pivot {k + 1} ({g[0]:g}, {g[1]:g}) µm: drawn {d:.3g} µm away, {how}")
         ax.annotate("", xy=tuple(w), xytext=tuple(g), arrowprops=dict(arrowstyle="->", color="tab:red", lw=1.0))
 
 
