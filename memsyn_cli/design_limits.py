@@ -41,6 +41,7 @@ def limit(prb: PrbLinkage, j, material) -> str:
     (translational compliance), a dead point, or the hinges' compliance at large; with the joint that the
     joint forces pull apart most (how far, its hinge's radius) and the linkage's worst transmission."""
     v, failed = j.validation, {c.name for c in j.checks if not c.passed}
+    a, where = collinearity_deg(prb)
     out = []
     if "validation-converged" in failed:
         out.append("the device stops following its linkage inside the range (a snap or a locked joint)")
@@ -52,7 +53,6 @@ def limit(prb: PrbLinkage, j, material) -> str:
         out.append("translational compliance: the hinges translate under the joint forces until a pin meets "
                    "its socket" + (f" (joint {v.contact.joint})" if v.contact else ""))
     if "validation-target" in failed:
-        a, where = collinearity_deg(prb)
         if a < DEAD_POINT_DEG:
             out.append(f"a dead point: the links at joint {where} come within {a:.1f}° of collinear in the motion, "
                        "where the device stretches its hinges instead of following the linkage")
@@ -65,7 +65,6 @@ def limit(prb: PrbLinkage, j, material) -> str:
         h = next((h for h in j.hinges if h.joint == hv.joint), None)
         radius = ("" if h is None else f" (its multi-beam hinge's leaves {h.size_um:.0f} µm)" if h.type == "multi-beam"
                   else f" (its hinge arc R {h.beam.radius_um:.0f} µm, gap {h.gap_um:.1f} µm)")
-        a, where = collinearity_deg(prb)
         out.append(f"joint {hv.joint} drifts most: its pin moves {hv.joint_separation_um_max:.2f} µm off its socket's "
                    f"centre{radius}; the links at joint {where} come within {a:.1f}° of collinear "
                    f"(the transmission angle there falls to {a:.1f}°)")

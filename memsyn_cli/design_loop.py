@@ -307,7 +307,6 @@ def _input_ceilings(v, dspec) -> list[Check]:
     return out
 
 
-Validate = Callable[[float, list[Hinge]], Any]  # (drawn scale, hinges as placed) -> Validation (with .checks)
 MAX_RESIZE = 4  # rounds of re-sizing one candidate's hinges from its validation
 MAX_GROWTH = 2.0  # a re-size lengthens a beam by at most this factor per round
 # validations one candidate may spend at one scale (re-sizes and compensation of every hinge variant together):
@@ -367,12 +366,6 @@ class _Run:
                 self.best = j
         elif b is None or b.reached == "hinges" and j.reached != "hinges":
             self.best = j
-
-
-def design(prb: PrbLinkage, spec, material, *, angles: bool, validate: Validate | None = None,
-           compensation: comp_.Compensator | None = None) -> Outcome:
-    """Hinges and drawing for one PRB linkage (the design search over a single candidate)."""
-    return search([Candidate(prb, validate, compensation)], spec, material, angles=angles).outcome
 
 
 def search(cands: list[Candidate], spec, material, *, angles: bool, exhaustive: bool = False,

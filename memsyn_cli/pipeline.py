@@ -80,9 +80,6 @@ def run(spec: DesignSpec, device=None) -> Design:
         drawn = out.drawn is not None and out.passed  # never draw overlapping shapes, nor a device that misses its budget
         if drawn:
             design["layout"] = layout.to_layout(prb.scaled(out.scale), out.drawn, spec.layout)
-            die = die_of(design["layout"])  # the written silicon's own bounding box (on the 1 nm grid)
-            area = {"objective_value": die[0] * die[1] * 1e-6} if found.choice.objective == "area" else {}
-            design["design"] = found.choice.model_copy(update={"die_um": die, **area})
         if out.validation is not None and out.drawn is not None and spec.validation.modal:
             from memsyn_cli.validation import modal  # the drawn device's modes about its rest state
 
@@ -100,6 +97,9 @@ def run(spec: DesignSpec, device=None) -> Design:
             checks.append(check("actuator-load", False, "the actuator is sized from the validated input load: no "
                                 "validated device to size it for (validation.enabled is false, or nothing was drawn)"))
         if drawn:
+            die = die_of(design["layout"])  # the written silicon's own bounding box (actuator included; 1 nm grid)
+            area = {"objective_value": die[0] * die[1] * 1e-6} if found.choice.objective == "area" else {}
+            design["design"] = found.choice.model_copy(update={"die_um": die, **area})
             design["layout"] = frame.complete(design["layout"], spec, spec.name)  # etch, die, text, marks
             valid = layout.validity(design["layout"])
             checks.append(valid)

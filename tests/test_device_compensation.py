@@ -1,4 +1,4 @@
-"""Compliance-compensated synthesis (memsyn_cli.kinematics.compensate, one step of design_loop.design).
+"""Compliance-compensated synthesis (memsyn_cli.kinematics.compensate, one step of the design loop, memsyn_cli.design_loop).
 
 A four-bar function generator drawn at a fixed scale whose device misses a tight budget on the
 synthesis's own linkage: with compensation the drawn device meets it, judged by (1) the closed form

@@ -60,8 +60,8 @@ def obstacles(layout: Layout, prb, hinges, input_link: str):
         kind, _, name = tag.partition(":")
         if kind == "link":
             parts.append((poly, (name,)))
-        elif kind == "beam" and name in by_joint:
-            parts.append((poly, by_joint[name].beam_link))  # bends between its links: both placements
+        elif kind == "beam" and (joint := name if name in by_joint else name.rsplit(".", 1)[0]) in by_joint:
+            parts.append((poly, by_joint[joint].beam_link))  # bends between its links: both placements (J.2: J's)
     swept, rim = [], []
     for conf in _motion_confs(prb):
         for poly, links in parts:

@@ -442,7 +442,9 @@ def measure(m: Model, samples: list[Sample], ok: bool, spec, kinematics: dict, r
         bearing = ct.bearing_check(bearings, inside)
         by = {b.joint: b for b in bearings}
         for i, h in enumerate(hv):
-            b = by[h.joint]
+            b = by.get(h.joint)
+            if b is None:  # a hinge without pin and socket (multi-beam) has no bearing
+                continue
             f = np.asarray(b.force_uN)
             k = int(np.argmax(f))
             hv[i] = h.model_copy(update={"contact_force_uN_max": float(f[k]), "bearing_angle_deg": b.angle_deg[k],

@@ -136,6 +136,7 @@ class Modes:
     shapes: np.ndarray  # (nq, n) mass-normalised
     K: np.ndarray
     M: np.ndarray
+    G: np.ndarray  # node_map of the device: each node's displacement from the dofs
 
 
 def modes(device: fr.Device, rigid: dict[int, Rigid], density: float = SILICON_DENSITY_KG_M3,
@@ -161,7 +162,7 @@ def modes(device: fr.Device, rigid: dict[int, Rigid], density: float = SILICON_D
 
     count = min(count, device.nq)
     w2, V = scipy.linalg.eigh(K, M, subset_by_index=[0, count - 1])
-    return Modes(np.sqrt(np.maximum(w2, 0.0)) / (2 * math.pi), V, K, M)
+    return Modes(np.sqrt(np.maximum(w2, 0.0)) / (2 * math.pi), V, K, M, G)
 
 
 # ------------------------------------------------------------------------------------- the device
@@ -245,8 +246,7 @@ def device_modes(model, polygons: dict, depth_um: float, *, inputs: tuple[str, .
 
 def _shapes(model, md: Modes) -> dict:
     """The first SHAPES mode shapes as DeviceModes stores them (the largest node or body-point motion 1)."""
-    dev = model.device
-    G = node_map(dev)
+    dev, G = model.device, md.G
     shapes = []
     for k in range(min(SHAPES, md.shapes.shape[1])):
         phi = md.shapes[:, k]
