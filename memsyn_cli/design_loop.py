@@ -153,6 +153,8 @@ def search(cands: list[Candidate], spec, material, *, angles: bool, exhaustive: 
             if run.stopped:
                 continue
             missed = _at_scale(run, at, spec, material)
+            if run.passed is None and run.cap == at and angles:
+                _below_cap(run, spec, material)
             if run.passed is not None and angles:
                 _refine(run, spec, material)
             if not run.variants and run.live:
@@ -202,6 +204,19 @@ def _refine(run: _Run, spec, material) -> None:
         else:
             run.passed, between = won, [s for s in between if s > m]
     run.variants = kept
+
+
+def _below_cap(run: _Run, spec, material) -> None:
+    """A candidate whose validated error made it jump to a scale where its die exceeds design.max_die_um: the
+    standard scales it skipped (between its last validated miss and that scale), largest first, until one passes
+    (the jump's estimate is conservative; a die at the ceiling does not say the scales under it fail:
+    function_log10's linkage #6 jumped from 2.5 to 6, over the ceiling there, and passes at 5)."""
+    below = [s for s, _ in run.seen]
+    for m in reversed([s for s in scales.SCALES if below and max(below) < s < run.cap]):
+        run.note = f"scale {m:g}: below the ceiling its jump to {run.cap:g} met, a scale it skipped"
+        _at_scale(run, m, spec, material)
+        if run.passed is not None or not run.variants:
+            return
 
 
 def _at_scale(run: _Run, s: float, spec, material) -> float | None:

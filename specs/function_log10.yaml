@@ -20,3 +20,5 @@ synthesis:
   search: {grid: 72, keep: 5}
 layout:
   scale: auto
+design:
+  max_die_um: [2600, 2600]  # the die it must fit: the search never draws a candidate beyond it

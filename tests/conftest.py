@@ -7,7 +7,13 @@ import shutil
 import sys
 import tempfile
 
-import pytest
+# One BLAS thread per test process, as memsyn's own workers run each spec (batch.execute): make test runs one
+# pytest worker per core, and OpenBLAS's own threads on top oversubscribe the cores; on 2 cores a 324-dof modal
+# eigh then took 1.6 s instead of 7 ms. Set before anything imports numpy (the workers inherit it).
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
+import pytest  # noqa: E402
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -164,9 +170,6 @@ KNOWN_FAILING: dict[str, str] = {
         "test_the_drawn_device_bears_instead_of_failing_at_first_touch",
         "test_the_drawn_device_conserves_energy_while_its_pin_bears",
         "test_validation_png_shows_where_and_how_hard_the_pins_bear")},
-    "tests/test_mixed_hinges.py::test_the_mixed_device_is_drawn_validated_and_recorded_per_joint": (
-        "the mixed variant of function_log10's searched linkage (leaves at L and M) fails motion-interference and "
-        "trench-clearance (input–output overlap) at every scale 6-16x: the leaves at M reach the input link"),
     "tests/test_device_compensation.py::test_compensation_brings_the_device_within_budget": (
         "fourbar_function held at 1.25x (also 1.5x, 2x) with 180° arcs and a 0.25° budget: the compensated device "
         "meets the target (0.19°) but fails validation-contact over the whole range × margin (issue 20)"),
@@ -177,9 +180,6 @@ KNOWN_FAILING: dict[str, str] = {
         "guidance_5pose with its poses halved, drawn at scale 2 (the test's case): hinge L's beam end joins the input "
         "link leaving a 5.4-8.5 µm slot at (76, 121) µm (limit 9.4 µm), so drc-notch and drc-device-trench fail; the "
         "design loop does not run the DRC on its candidates, so it does not see it"),
-    "tests/test_device_function.py::test_loop_designed_function_generators_meet_the_budget_in_the_continuum[function_log10]": (
-        "the continuum puts function_log10's drawn device at 1.002° against its 1° budget, memsyn's beam model at "
-        "0.996°: the example passes by less than the two models' agreement; the loop keeps no model margin yet"),
 }
 
 

@@ -42,6 +42,7 @@ def design():
     with open("specs/function_log10.yaml") as f:
         d = yaml.safe_load(f)
     d["layout"]["scale"] = 12
+    d.pop("design", None)  # the example's die ceiling (2.6 mm) is for its own search, not this 12x drawing
     d["hinges"] = {"joint_types": {"L": "multi-beam", "M": "multi-beam"}}
     d["validation"] = {"enabled": False}
     return api.synthesize(d)

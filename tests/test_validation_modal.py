@@ -18,6 +18,7 @@ from memsyn_cli.spec.material import MaterialSpec
 from memsyn_cli.validation import analysis as an
 from memsyn_cli.validation import frame as fr
 from memsyn_cli.validation import modal
+from tests.conftest import ROOT
 
 RHO = modal.SILICON_DENSITY_KG_M3 * 1e-18  # kg/µm³
 MAT = resolve(MaterialSpec(E_GPa=169.0, nu=0.28, strain_limit=0.005))
@@ -124,3 +125,45 @@ def test_a_device_free_at_rest_fails_the_mode_check_instead_of_dividing_by_zero(
                                         "out_of_plane_Hz": [], "out_of_plane_ratio": None})
     c = mode_check(dm, 3.0)
     assert not c.passed and "no stiffness" in c.detail
+
+
+@pytest.fixture(scope="module")
+def log10_leaves():
+    """function_log10's sixth-ranked linkage (the first its screen keeps) drawn at 5× with multi-beam leaves at
+    E, L, M and 180° arcs at D: the device the design search validated and then refused on its modes."""
+    from memsyn_cli import kinematics
+    from memsyn_cli.design_rounds import _Candidates, _Learnt
+    from memsyn_cli.spec.design import DesignSpec
+    from memsyn_cli.spec.loader import load
+    from memsyn_cli.topology import graph
+
+    spec, _ = load(ROOT / "specs" / "function_log10.yaml", DesignSpec)
+    kins = kinematics.candidates(graph.build(spec.mechanism), spec.mechanism, spec.synthesis,
+                                 range_margin=spec.validation.range_margin or spec.hinges.range_margin)
+    (kin,) = [k for k in kins if k.report["candidate"]["rank"] == 6]
+    cands = _Candidates(kin.prb, spec, resolve(spec.material))
+    variant = (("joint_types", (("E", "multi-beam"), ("L", "multi-beam"), ("M", "multi-beam"))),
+               ("sweep_deg", 180.0), ("type", "arc"))
+    j = cands.drawn(5.0, variant, _Learnt())
+    assert j.reached == "drawn" and j.passed, j.failed()
+    return modal.of_device(kin.prb.scaled(5.0), j.hinges, j.drawn.bodies, spec, resolve(spec.material))
+
+
+def test_a_one_dof_device_has_one_mechanism_mode_below_its_rayleigh_figure(log10_leaves):
+    """A one-degree-of-freedom device has one mechanism mode, and Rayleigh's quotient of the PRB motion bounds it
+    from above. On this device a stiff mode of the leaves (148 kHz) also moves the bodies largely along the PRB
+    motion (share 0.73): taken for a second mechanism mode, it set the ratio (0.07, the design refused) though the
+    lowest mode (share > 0.99) lies 7 % under the Rayleigh figure and the first mode that is not the mechanism is
+    7× above it."""
+    dm = log10_leaves
+    assert dm.kinds.count("mechanism") == 1 and dm.kinds[0] == "mechanism" and dm.mechanism_share[0] > 0.99
+    assert dm.mechanism_mode_Hz == dm.frequencies_Hz[0] <= dm.rayleigh_Hz
+    assert dm.mechanism_mode_Hz == pytest.approx(dm.rayleigh_Hz, rel=0.15)
+    assert max(dm.mechanism_share[1:]) > modal.MECHANISM_SHARE  # the case: a stiffer mode with a large share
+    assert dm.parasitic_mode_Hz == dm.frequencies_Hz[1] and dm.parasitic_ratio > 3
+
+
+def test_classify_takes_one_mechanism_mode_per_degree_of_freedom():
+    assert modal.classify([0.999, 1e-4, 0.73], 1) == ["mechanism", "parasitic", "parasitic"]
+    assert modal.classify([0.98, 0.97, 0.1, 0.99], 3) == ["mechanism", "mechanism", "parasitic", "mechanism"]
+    assert modal.classify([0.3, 0.2], 1) == ["parasitic", "parasitic"]  # the PRB motion is no mode of this device

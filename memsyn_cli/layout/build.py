@@ -305,23 +305,31 @@ def _motion(prb: PrbLinkage, bodies: dict[str, Polygon]) -> list[Check]:
     confs += [(f"motion sample {k + 1}", c) for k, c in enumerate(prb.motion[::step])]
     if not confs:
         return []
-    clashes = []
-    for label, conf in confs:
-        moved = {}
-        for name, body in bodies.items():
+    names = list(bodies)
+    moved = {}  # each body at every configuration judged
+    for name, body in bodies.items():
+        out = []
+        for _, conf in confs:
             rot, origin, shift = rigid_motion(prb, name, conf)
-            b = shapely.affinity.rotate(body, rot, origin=origin, use_radians=True)
-            moved[name] = shapely.affinity.translate(b, *shift)
-        names = list(moved)
-        for i, a in enumerate(names):
-            for b in names[i + 1:]:
-                try:
-                    area = moved[a].intersection(moved[b]).area
-                except shapely.errors.GEOSException:  # rotating a body whose ring nearly touches itself can make
-                    # it self-intersect (e.g. process.depth_um: 10000); the overlay needs valid polygons
-                    area = shapely.make_valid(moved[a]).intersection(shapely.make_valid(moved[b])).area
-                if area > 1e-6:
-                    clashes.append(f"{a}–{b} overlap {area:.1f} µm² at {label}")
+            out.append(shapely.affinity.translate(shapely.affinity.rotate(body, rot, origin=origin, use_radians=True),
+                                                  *shift))
+        moved[name] = np.array(out, dtype=object)
+    found = []  # (configuration, pair, what): an overlay only where the two bodies touch (the predicate is cheap)
+    pairs = [(a, b) for i, a in enumerate(names) for b in names[i + 1:]]
+    for n, (a, b) in enumerate(pairs):
+        try:
+            touch = shapely.intersects(moved[a], moved[b])
+        except shapely.errors.GEOSException:  # (as below) judge every configuration by its overlay
+            touch = np.ones(len(confs), bool)
+        for k in np.flatnonzero(touch):
+            try:
+                area = moved[a][k].intersection(moved[b][k]).area
+            except shapely.errors.GEOSException:  # rotating a body whose ring nearly touches itself can make
+                # it self-intersect (e.g. process.depth_um: 10000); the overlay needs valid polygons
+                area = shapely.make_valid(moved[a][k]).intersection(shapely.make_valid(moved[b][k])).area
+            if area > 1e-6:
+                found.append((k, n, f"{a}–{b} overlap {area:.1f} µm² at {confs[k][0]}"))
+    clashes = [what for _, _, what in sorted(found)]
     more = f"; and {len(clashes) - 3} more" if len(clashes) > 3 else ""
     return [check("motion-interference", not clashes, "; ".join(clashes[:3]) + more if clashes else
                   f"no rigid bodies overlap at the {len(prb.configurations)} configurations and "

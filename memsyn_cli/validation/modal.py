@@ -133,8 +133,8 @@ def modes(device: fr.Device, rigid: dict[int, Rigid], density: float = SILICON_D
     nodes = np.c_[device.ea, device.eb]
     rows = (3 * nodes[:, :, None] + np.arange(3)).reshape(len(nodes), 6)
     Ge = G[rows]  # (E, 6, nq)
-    K = np.einsum("eai,eab,ebj->ij", Ge, ke, Ge)
-    M = np.einsum("eai,eab,ebj->ij", Ge, me, Ge)
+    K = np.einsum("eai,eab,ebj->ij", Ge, ke, Ge, optimize=True)  # by pairs (tensordot): 10x the one-pass sum
+    M = np.einsum("eai,eab,ebj->ij", Ge, me, Ge, optimize=True)
     for b, r in rigid.items():
         M[3 * b:3 * b + 3, 3 * b:3 * b + 3] += body_mass(r, device.bodies.refs[b])
     import scipy.linalg  # here: design.json readers import this module for its record only
@@ -146,7 +146,19 @@ def modes(device: fr.Device, rigid: dict[int, Rigid], density: float = SILICON_D
 
 # ------------------------------------------------------------------------------------- the device
 
-MECHANISM_SHARE = 0.5  # a mode whose body motion lies this much in the PRB motion's span is a mechanism mode
+MECHANISM_SHARE = 0.5  # a mechanism mode's body motion lies at least this much in the PRB motion's span
+
+
+def classify(share: list[float], dof: int) -> list[str]:
+    """Each mode's kind from its share of the PRB motion: a device of `dof` degrees of freedom has `dof`
+    mechanism modes, the ones whose body motion lies most in the PRB motion's span (each at least
+    MECHANISM_SHARE); every other mode is parasitic, whatever part of its motion also lies in that span. (By
+    the share alone, a stiff mode of the hinges' own translation that moves the bodies partly along the PRB
+    motion was taken for a second mechanism mode of a one-degree-of-freedom device, and the highest "mechanism"
+    mode then set the ratio: function_log10's linkage #6 at 5x with leaves at E, L, M, share 0.73 at 148 kHz
+    beside the mechanism's 0.9993 at 1.49 kHz, ratio 0.07 instead of 7.1.)"""
+    top = sorted(range(len(share)), key=lambda k: -share[k])[:dof]
+    return ["mechanism" if k in top and share[k] >= MECHANISM_SHARE else "parasitic" for k in range(len(share))]
 
 
 class DeviceModes(Strict):
@@ -155,7 +167,7 @@ class DeviceModes(Strict):
     frequencies_Hz: list[float]
     kinds: list[str]  # "mechanism" (the PRB motion) or "parasitic"
     mechanism_share: list[float]  # each mode's body motion in the PRB motion's span (mass-weighted, 0..1)
-    mechanism_mode_Hz: float  # the highest mechanism mode (a 1-DOF device: its one mechanism mode)
+    mechanism_mode_Hz: float  # the highest of its mechanism modes (one per degree of freedom: `classify`)
     parasitic_mode_Hz: float | None  # the first parasitic mode
     parasitic_ratio: float | None  # parasitic / mechanism
     effective_stiffness: float | None  # Σ kⱼ (dθⱼ/dφ)² of the PRB springs, µN·µm/rad (one input only)
@@ -205,7 +217,7 @@ def device_modes(model, polygons: dict, depth_um: float, *, inputs: tuple[str, .
         v = S @ md.shapes[:3 * nb, k]
         n2 = float(v @ v)
         share.append(float(np.sum((Q.T @ v) ** 2) / n2) if n2 > 0 else 0.0)
-    kinds = ["mechanism" if s >= MECHANISM_SHARE else "parasitic" for s in share]
+    kinds = classify(share, len(inputs))
     f = [float(x) for x in md.frequencies_Hz]
     mech = [fk for fk, kd in zip(f, kinds) if kd == "mechanism"]
     para = [fk for fk, kd in zip(f, kinds) if kd == "parasitic"]

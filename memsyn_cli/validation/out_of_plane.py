@@ -101,9 +101,9 @@ def grillage(device: fr.Device, E, G_mod: float, density: float) -> Grillage:
     Gm = node_map(device)
     nodes = np.c_[device.ea, device.eb]
     Ge = Gm[(3 * nodes[:, :, None] + np.arange(3)).reshape(len(nodes), 6)]  # (E, 6, nq)
-    TG = np.einsum("eab,ebj->eaj", T, Ge)
-    K = np.einsum("eai,eab,ebj->ij", TG, k, TG)
-    M = np.einsum("eai,eab,ebj->ij", TG, m, TG)
+    TG = np.einsum("eab,ebj->eaj", T, Ge, optimize=True)
+    K = np.einsum("eai,eab,ebj->ij", TG, k, TG, optimize=True)  # by pairs (tensordot): 10x the one-pass sum
+    M = np.einsum("eai,eab,ebj->ij", TG, m, TG, optimize=True)
     return Grillage(K, M, Gm, T, k, EI, GJ, t, w)
 
 
