@@ -141,9 +141,6 @@ def arc_design():
 _SOI = ("the SOI variant of fourbar_function (25 µm, 30 µm links) no longer passes since issue 20: link-compliance "
         "(link input 8.6 % of hinge D's compliance: a 4.3 µm web between release holes), out-of-plane-gap (405 µm sag "
         "at 1000 g over a 2 µm BOX) and release-free (a coupler patch at (3607, 2799) µm not perforated)")
-_LOG10_BEARS = ("function_log10's searched linkage bears nowhere inside its motion at any scale 3-8x (its pin L closes "
-                "only in the range margin beyond it); there, at 8x, L's two bodies overlap by 8.45 µm away from the pin "
-                "(its centre 1.57 µm off, clearance 10.2 µm), which bearing mode judges by nothing: the closing note says")
 _LINEAR = ("tests/data/linear_comb.yaml: at 150 V the linear comb's stem finds no place a trench clear of the linkage "
            "over its motion, so nothing is drawn to measure; at 250-400 V it is placed, but the SOI device then fails "
            "link-compliance (13-15 %: release holes leave 4-8 µm webs in the links), out-of-plane-gap (22 µm sag at "
@@ -160,10 +157,6 @@ KNOWN_FAILING: dict[str, str] = {
         "test_the_drawn_comb_gives_the_force_its_closed_form_says", "test_side_instability_from_the_drawn_fingers",
         "test_the_rotor_keeps_its_gaps_over_the_motion_and_a_closer_stator_fails",
         "test_the_comb_is_isolated_and_a_deliberate_short_fails", "test_the_drawn_record_round_trips")},
-    **{f"tests/test_bearing.py::{t}": _LOG10_BEARS for t in (
-        "test_the_drawn_device_bears_instead_of_failing_at_first_touch",
-        "test_the_drawn_device_conserves_energy_while_its_pin_bears",
-        "test_validation_png_shows_where_and_how_hard_the_pins_bear")},
     "tests/test_mixed_hinges.py::test_the_mixed_device_is_drawn_validated_and_recorded_per_joint": (
         "the mixed variant of function_log10's searched linkage (leaves at L and M) fails motion-interference and "
         "trench-clearance (input–output overlap) at every scale 6-16x: the leaves at M reach the input link"),

@@ -2,10 +2,14 @@
 a radial load against the closed form of a rigid body on one curved-beam hinge (the hinge's linear stiffness
 matrix, memsyn_cli.mechanics.linear, and the contact's statics: the secular equation without friction, the
 friction angle atan μ and the friction circle r_p sin(atan μ) with the pin turning), the energy balance
-(drivers' and load's work = strain energy + friction dissipation), the window where no socket is drawn,
-and a drawn device (specs/function_log10.yaml at 8x) with `hinges.contact: bearing` against `forbidden`."""
+(drivers' and load's work = strain energy + friction dissipation), the window where no socket is drawn;
+the gap of a bearing joint's two bodies judged away from its pin and socket (polygons placed by hand, and
+specs/function_log10.yaml at 8x, whose input link and coupler overlap far from their pin L); and a drawn
+device whose pins bear inside its motion (tests/data/fourbar_bearing.yaml) with `hinges.contact: bearing`
+against `forbidden`."""
 
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -17,7 +21,8 @@ from memsyn_cli.mechanics import linear, materials
 from memsyn_cli.spec.material import MaterialSpec
 from memsyn_cli.validation import contact as ct
 from memsyn_cli.validation import frame as fr
-from tests.conftest import ROOT
+from memsyn_cli.validation import gaps as gp
+from tests.conftest import ROOT, design
 
 MAT = materials.resolve(MaterialSpec(E_GPa=169.0, G_GPa=79.6))
 R, W, DEPTH = 300.0, 4.0, 50.0  # a semicircle: soft along its axis of symmetry (x), stiff across it
@@ -213,19 +218,86 @@ def test_an_open_contact_changes_nothing():
     assert np.allclose(a.q, b.q, rtol=0, atol=1e-12 * R) and a.lam[0] == pytest.approx(b.lam[0], rel=1e-12)
 
 
-# --------------------------------------------------------------------------- a drawn device
+# --------------------------------------------------------------- a bearing joint's bodies away from its bearing
+
+def _pin_and_socket(window_deg: float = 60.0):
+    """Two bodies joined at J = 0 by a pin, placed by hand (µm): the pin body (r_p 10 about J, an arm 6 wide
+    out along +x through the socket's window, a tab [100, 110] × [20, 30]) and the socket body (the concave
+    profile r_s = 12 to 18 about J but for the window ±`window_deg` about +x, a block [100, 110] × [31.5, 40]):
+    the tab clears the block by 1.5 µm as drawn, the arm clears the window's ends by 5 µm and more."""
+    from shapely.geometry import box
+
+    from memsyn_cli.hinges import geometry
+
+    h = SimpleNamespace(joint_xy_um=(0.0, 0.0), pin_radius_um=10.0, gap_um=2.0)
+    a = math.radians(window_deg)
+    pin = geometry.disc((0.0, 0.0), 10.0, 1e-3).union(box(0.0, -3.0, 40.0, 3.0)).union(box(100.0, 20.0, 110.0, 30.0))
+    sock = geometry.annular_sector((0.0, 0.0), 12.0, 18.0, a, 2 * math.pi - a, 1e-3, inner_outside=True)
+    return h, {"pin": pin, "socket": sock.union(box(100.0, 31.5, 110.0, 40.0))}
+
+
+def _gap(bodies, h, u, cut: bool) -> float:
+    """The pair's gap with the pin body shifted by u (the socket on the ground), its bearing cut out or not."""
+    q = np.array([[u[0], u[1], 0.0]])
+    g = gp.measure(bodies, {"pin": 0}, np.zeros((1, 2)), q, [gp.Pair("pin", "socket", "J")], 1e-3,
+                   cut={"J": gp.bearing_region(h, 1e-3)} if cut else None)
+    return float(g.gap_um[0, 0])
+
+
+def test_a_pin_bearing_on_its_socket_is_no_gap_failure():
+    """The pin pushed its clearance g = 2 µm down onto the profile (at 270°, where the profile is drawn): as
+    drawn the two bodies touch there (a gap of 0, to the chords), which bearing mode leaves to the contact
+    model; with the bearing region cut out the gap is the tab's to the block, 1.5 + 2 = 3.5 µm exactly."""
+    from shapely.geometry import Point
+
+    h, bodies = _pin_and_socket()
+    assert abs(_gap(bodies, h, (0.0, -2.0), cut=False)) <= 2e-3  # touching at the pin
+    assert _gap(bodies, h, (0.0, -2.0), cut=True) == pytest.approx(3.5, abs=1e-9)
+    region = gp.bearing_region(h, 1e-3)
+    assert region.contains(Point(12.0 + 1.9e-3, 0.0).buffer(1e-6)) and not region.contains(Point(12.0 + 2.1e-3, 0.0))
+
+
+def test_bodies_a_pin_joins_overlapping_away_from_it_are_judged_as_overlap():
+    """The pin pushed its clearance up onto the profile (at 90°) and the tab 0.5 µm into the block: with the
+    bearing cut out the pair's gap is the overlap's depth, −2 A / P of the 10 × 0.5 µm strip (gaps._signed), and
+    its place lies in the strip; a window narrow enough for the arm to reach its ends is judged there too."""
+    h, bodies = _pin_and_socket()
+    strip = 2 * (10.0 * 0.5) / (2 * (10.0 + 0.5))
+    assert _gap(bodies, h, (0.0, 2.0), cut=True) == pytest.approx(-strip, abs=1e-9)
+    x, y = gp.place(bodies, {"pin": 0}, np.zeros((1, 2)), np.array([0.0, 2.0, 0.0]), gp.Pair("pin", "socket", "J"),
+                    cut={"J": gp.bearing_region(h, 1e-3)})
+    assert 100.0 <= x <= 110.0 and 31.5 <= y <= 32.0
+    # a window of ±10°: its ends at (11.82, ±2.08) µm on r_s reach into the 6 µm arm the pin carries through it
+    h, narrow = _pin_and_socket(window_deg=10.0)
+    assert _gap(narrow, h, (0.0, 0.0), cut=True) < 0
+
+
+def test_an_etch_corner_where_two_bodies_meet_fails_validation_gap():
+    """With bearing pins a gap closes at an etch corner (the low corner's features are wider, its gaps narrower):
+    the nominal validation-gap is failed there, naming the corner (memsyn_cli.validation.corners.merged)."""
+    from memsyn_cli.checks import check
+    from memsyn_cli.validation import corners
+
+    def v(gap_ok: bool):
+        return SimpleNamespace(checks=[check("validation-contact", True, "bearing pins: ..."),
+                                       check("validation-gap", gap_ok, "smallest gap ...", None if gap_ok else "L")])
+    merged = {c.name: c for c in corners.merged(v(True), [(-0.1, v(False)), (0.1, v(True))],
+                                                  SimpleNamespace(edge_bias_um=0.4))}
+    assert merged["validation-contact"].passed
+    assert not merged["validation-gap"].passed and "low etch corner" in merged["validation-gap"].detail
+
+
+# --------------------------------------------------------------------------- function_log10 at 8x
 
 @pytest.fixture(scope="module")
 def log10():
-    """specs/function_log10.yaml drawn at 8x (its pin L bears inside the motion), validation off while drawing."""
-    from memsyn_cli.pipeline import run
-    from memsyn_cli.spec.design import DesignSpec
-    from memsyn_cli.spec.loader import load
+    """specs/function_log10.yaml drawn at 8x, validation off while drawing (conftest.design: built once a session)."""
+    from memsyn_cli import api
 
-    spec, _ = load(ROOT / "specs" / "function_log10.yaml", DesignSpec)
+    spec = api.load_spec(ROOT / "specs" / "function_log10.yaml")
     spec = spec.model_copy(update={"layout": spec.layout.model_copy(update={"scale": 8.0}),
                                    "validation": spec.validation.model_copy(update={"enabled": False})})
-    return spec, run(spec)
+    return spec, design(spec)
 
 
 def validated(spec, design, contact: str):
@@ -259,74 +331,120 @@ def test_socket_arcs_are_read_off_the_drawn_profile(log10):
             assert near or inside == on
 
 
-def test_the_drawn_device_bears_instead_of_failing_at_first_touch(log10):
-    """forbidden: validation-contact fails (joint L's gap closes inside the motion); bearing: L bears inside
-    the motion with its centre on the clearance and a finite force, the check passes; the pins of E and M
-    leave through their sockets' windows in the margin beyond the motion, which the check, judged over the
-    whole range instead, catches."""
+def test_an_overlap_away_from_a_bearing_pin_fails_validation_gap(log10):
+    """function_log10 at 8x: the input link and the coupler, which joint L joins, overlap by 8.45 µm past the
+    motion (from +21.25° on), next to D, 0.9 mm from L, while L's pin stays 1.57 µm off its socket's centre
+    (clearance 10.2 µm): its pin never bears. forbidden (unchanged): validation-contact fails at L. bearing:
+    validation-gap fails naming L, the place (in the overlap, far from L's pin) and the input angle; the
+    bearing check passes (no pin leaves its clearance)."""
     spec, design = log10
     forbidden, bearing = validated(spec, design, "forbidden"), validated(spec, design, "bearing")
-    assert not next(c for c in forbidden.checks if c.name == "validation-contact").passed
-    chk = next(c for c in bearing.checks if c.name == "validation-contact")
-    assert chk.passed and bearing.converged
-    L = next(h for h in bearing.hinges if h.joint == "L")
-    assert L.contact_force_uN_max > 10.0 and L.sliding_um > 0.0 and L.bearing_angle_deg is not None
-    curve = bearing.curves["bearing"]["L"]
+    fc = next(c for c in forbidden.checks if c.name == "validation-contact")
+    assert not fc.passed and fc.location == "L" and forbidden.contact.joint == "L"
+    L = next(h for h in design.hinges if h.joint == "L")
+    gap = next(c for c in bearing.checks if c.name == "validation-gap")
+    assert not gap.passed and gap.location == "L"
+    c = bearing.contact
+    assert c.joint == "L" and c.input_deg == pytest.approx(forbidden.contact.input_deg, abs=1e-9)
+    assert f"joint L's two bodies away from its pin and socket meet at ({c.xy_um[0]:.1f}, {c.xy_um[1]:.1f}) µm at " \
+           f"input {c.input_deg:+.2f}°" in gap.detail
+    assert math.dist(c.xy_um, L.joint_xy_um) > 500.0  # the overlap is near D, nowhere near L's pin and socket
+    for v in (forbidden, bearing):  # the very overlap both modes see: away from the pin, nothing was cut from it
+        assert next(h for h in v.hinges if h.joint == "L").min_gap_um == pytest.approx(-8.45, abs=0.01)
+    assert next(c for c in bearing.checks if c.name == "validation-contact").passed
+    assert max(bearing.curves["bearing"]["L"]["offset_um"]) < 0.2 * L.gap_um
+    assert max(bearing.curves["bearing"]["L"]["normal_uN"]) == 0.0
+
+
+# --------------------------------------------------------------------------- a drawn device that bears
+
+@pytest.fixture(scope="module")
+def bears():
+    """tests/data/fourbar_bearing.yaml drawn (validation off while drawing: conftest.design), and validated with
+    its pins forbidden to touch and bearing (once for the module's tests)."""
+    from memsyn_cli import api
+
+    spec = api.load_spec(ROOT / "tests" / "data" / "fourbar_bearing.yaml")
+    d = design(spec.model_copy(update={"validation": spec.validation.model_copy(update={"enabled": False})}))
+    return spec, d, validated(spec, d, "forbidden"), validated(spec, d, "bearing")
+
+
+def test_the_drawn_device_bears_instead_of_failing_at_first_touch(bears):
+    """forbidden: validation-contact fails where L's pin first meets its socket, inside the motion (about
+    −4.2°); left alone, the pins of L and M would go 6.8 µm off their sockets' centres, against a clearance of
+    2.7 µm. bearing: L and M bear on their concave profiles inside the motion (about 15 and 11 µN), their centres
+    on the clearance, L's bearing point sliding along its profile; validation-contact and validation-gap pass
+    (no two bodies meet, a joint's own two bodies away from its pin included). L's pin reaches the end of its
+    profile only in the range margin beyond the motion, which the bearing check judged over the whole range
+    catches."""
+    spec, design, forbidden, bearing = bears
+    fc = next(c for c in forbidden.checks if c.name == "validation-contact")
+    assert not fc.passed and forbidden.contact.joint == "L" and "inside the motion" in fc.detail
+    clearance = {h.joint: h.gap_um for h in design.hinges}
+    for j in "LM":
+        assert next(h for h in forbidden.hinges if h.joint == j).joint_separation_um_max > 2 * clearance[j]
+    assert bearing.converged
+    assert all(c.passed for c in bearing.checks if c.name in ("validation-contact", "validation-gap"))
     inside = np.array(bearing.curves["in_motion"])
-    bears = np.array(curve["normal_uN"]) > 0
-    assert np.any(bears & inside)
-    g = next(h for h in design.hinges if h.joint == "L").gap_um
-    assert max(np.array(curve["offset_um"])[bears]) <= g * (1 + 1e-9)
-    assert max(next(h for h in forbidden.hinges if h.joint == "L").joint_separation_um_max, 0) > g
+    for j in "LM":
+        curve = bearing.curves["bearing"][j]
+        bears_in = (np.array(curve["normal_uN"]) > 0) & inside
+        assert bears_in.sum() >= 5 and max(np.array(curve["force_uN"])[bears_in]) > 5.0
+        assert max(np.array(curve["offset_um"])[bears_in]) == pytest.approx(clearance[j], rel=1e-9)
+        assert not any(np.array(curve["on_end"])[bears_in])  # on the profile, not its end, inside the motion
+    for j in "DE":
+        assert max(bearing.curves["bearing"][j]["normal_uN"]) == 0.0
+    # validation-gap measured L's and M's bodies away from their bearings: the pin arm against its socket's window
+    # ends, 1 µm and more; the bearing's own touch (0.0006-0.02 µm as drawn, the chords' play) is not its business
+    for j in "LM":
+        assert next(h for h in bearing.hinges if h.joint == j).min_gap_um > 0.5
+    L = next(h for h in bearing.hinges if h.joint == "L")
+    angles = [a for a, b in zip(bearing.curves["bearing"]["L"]["angle_deg"], inside) if a is not None and b]
+    assert L.sliding_um > 1.0 and max(angles) - min(angles) > 20.0  # its bearing point travels along the profile
     bearings = [ct.Bearing(j, c["force_uN"], c["normal_uN"], c["friction_uN"], c["angle_deg"], c["on_end"],
-                           c["offset_um"], c["sliding_um"], next(h for h in design.hinges if h.joint == j).gap_um)
-                for j, c in bearing.curves["bearing"].items()]
+                           c["offset_um"], c["sliding_um"], clearance[j]) for j, c in bearing.curves["bearing"].items()]
     whole = ct.bearing_check(bearings, np.ones(len(inside), bool))
-    assert not whole.passed and whole.location in ("E", "M")
+    assert not whole.passed and whole.location == "L"
 
 
-def test_the_drawn_device_conserves_energy_while_its_pin_bears(log10):
-    """Torque-driven from the drawn configuration to −13.5° (joint L bears from about −10.8° on, up to
-    ~70 µN): ∫ T dφ = strain energy + friction dissipation, the trapezoidal error falling as h²
-    (1.4e-3 → 3.3e-4 of the work at 20 → 40 steps); a contact that did work would break it."""
+def test_the_drawn_device_conserves_energy_while_its_pin_bears(bears):
+    """Torque-driven from the drawn configuration to +10° (the range margin's end; L and M bear from about
+    +4.3° on, up to ~29 µN, L's pin sliding along its profile): ∫ T dφ = strain energy + friction dissipation,
+    the trapezoidal error falling as h² (4.2e-5 → 1.1e-5 of the work at 20 → 40 steps) and closing to 0.5 %
+    of the friction's share (0.3 % of the work); a contact that did work would break it."""
     from memsyn_cli.validation import analysis as an
 
-    spec, design = log10
-    on = spec.model_copy(update={"hinges": spec.hinges.model_copy(update={"contact": "bearing"})})
+    spec, design, _, _ = bears
     drawn = design.drawn_prb.scaled(design.scale)
-    m = an.build(drawn, design.hinges, materials.resolve(spec.material), spec.process.depth_um, on.validation,
-                 an.roles(drawn, "freudenstein"), spec=on, process=on.process)
-    errs = []
+    m = an.build(drawn, design.hinges, materials.resolve(spec.material), spec.process.depth_um, spec.validation,
+                 an.roles(drawn, "freudenstein"), spec=spec, process=spec.process)
+    errs, Ds = [], []
     for n in (20, 40):
-        samples, ok = an.march(m, np.linspace(math.radians(-13.5), 0.0, n + 1))
+        s, ok = an.march(m, np.linspace(0.0, math.radians(10.0), n + 1))
         assert ok
-        s = samples[::-1]  # outward from the drawn configuration
         T, u = np.array([x.state.lam[0] for x in s]), np.array([x.u[0] for x in s])
         W = float(np.sum(0.5 * (T[1:] + T[:-1]) * np.diff(u)))
         D = sum(float(np.sum(0.5 * (b.state.contact.tau + a.state.contact.tau) * b.state.contact.slip
                              * (b.state.contact.mode != ct.INACTIVE))) for a, b in zip(s[:-1], s[1:]))
-        assert max(x.state.contact.N.max() for x in s) > 50.0 and D > 0
+        assert max(x.state.contact.N.max() for x in s) > 20.0 and D > 1e-3 * W
         errs.append((W - m.device.energy(s[-1].state) - D) / W)
-    assert abs(errs[1]) <= 5e-4 and errs[0] / errs[1] >= 3.5
-    assert abs(4 * errs[1] - errs[0]) / 3 <= 5e-5
+        Ds.append(D / W)
+    assert abs(errs[1]) <= 2e-5 and errs[0] / errs[1] >= 3.5
+    assert abs(errs[1]) <= 5e-3 * Ds[1]
+    assert abs(4 * errs[1] - errs[0]) / 3 <= 5e-6
 
 
-def test_validation_png_shows_where_and_how_hard_the_pins_bear(log10, tmp_path):
+def test_validation_png_shows_where_and_how_hard_the_pins_bear(bears, tmp_path):
     """With bearing pins validation.png gains a row: the contact force and the contact angle of every pin that
     bears, each legend entry on screen (tests/pictures.check_figure); without bearing, no such row."""
     from memsyn_cli.export import validation_plot
     from tests.pictures import check_figure
 
-    spec, design = log10
-    v = validated(spec, design, "bearing")
-    d = design.model_copy(update={"validation": v})
-    fig = validation_plot.draw(d, tmp_path / "validation.png")
+    spec, design, forbidden, bearing = bears
+    fig = validation_plot.draw(design.model_copy(update={"validation": bearing}), tmp_path / "validation.png")
     titles = [ax.get_title() for ax in fig.axes]
     assert "bearing pins: how hard they bear" in titles and "bearing pins: where they bear" in titles
-    from types import SimpleNamespace
-
     rows = SimpleNamespace(axes=[ax for ax in fig.axes if "bearing pins" in ax.get_title()])
     assert check_figure(rows, "validation.png") == []  # the bearing row (the panels above have their own tests)
-    plain = validation_plot.draw(design.model_copy(update={"validation": validated(spec, design, "forbidden")}),
-                                 tmp_path / "plain.png")
+    plain = validation_plot.draw(design.model_copy(update={"validation": forbidden}), tmp_path / "plain.png")
     assert not any("bearing" in ax.get_title() for ax in plain.axes)

@@ -6,6 +6,7 @@ API (a pure function of stage results; no Design needed, no files):
     from memsyn_cli.validation import validate
     v = validate(prb, hinges, material, process, kinematics, spec, scale)
     v.checks            # list[memsyn_cli.checks.Check]: validation-converged, -target, -strain, -contact
+                        # (with hinges.contact: bearing, -contact judges the bearing pins and -gap every other contact)
     v.target_error_deg_max, v.peak_strain_max, v.min_gap_um, v.torque_ratio_to_prb, v.hinges[...]
 
     prb         memsyn_cli.prb.PrbLinkage as the synthesis made it (KinematicsResult.prb, unscaled)

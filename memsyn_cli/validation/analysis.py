@@ -465,9 +465,9 @@ def measure(m: Model, samples: list[Sample], ok: bool, spec, kinematics: dict, r
         curves["bearing"] = {b.joint: {"force_uN": b.force_uN, "normal_uN": b.normal_uN,
                                        "friction_uN": b.friction_uN, "angle_deg": b.angle_deg, "on_end": b.on_end,
                                        "offset_um": b.offset_um, "sliding_um": b.sliding_um} for b in bearings}
-    # bodies that are not joined have a gap too (keyed "a–b"); with bearing pins their joints bear by design
+    # bodies that are not joined have a gap too (keyed "a–b"); a bearing pin's joint has its gap away from its
+    # pin and socket (_gaps): every gap is judged
     gaps_all |= {k: g for k, g in by_pair.items() if k not in gaps_all and "–" in k}
-    judged = {k: g for k, g in gaps_all.items() if not (m.device.contacts and k in {c.joint for c in m.device.contacts})}
     curves["gap_um"] = {j: g.tolist() for j, g in gaps_all.items()}
     curves["peak_strain"] = strains.max(1).tolist()
     v["hinges"] = hv
@@ -479,27 +479,44 @@ def measure(m: Model, samples: list[Sample], ok: bool, spec, kinematics: dict, r
     order = sorted(range(len(t)), key=lambda i: (abs(t[i]), i))
     contact = None
     for i in order:
-        closed = [j for j, g in judged.items() if g[i] <= 0]
+        closed = [j for j, g in gaps_all.items() if g[i] <= 0]
         if closed:
-            contact = Contact(step=i, joint=closed[0], input_deg=float(math.degrees(t[i])))
+            contact = Contact(step=i, joint=closed[0], input_deg=float(math.degrees(t[i])),
+                              xy_um=_place(m, samples[i], geo, closed[0]) if m.device.contacts else None)
             break
     v["contact"] = contact
-    contact_inside = any(g[i] <= 0 for g in judged.values() for i in range(len(t)) if inside[i])
+    contact_inside = any(g[i] <= 0 for g in gaps_all.values() for i in range(len(t)) if inside[i])
     v["ranges"] = _ranges(v, t, inside, spec, kinematics, r)
     v["shapes"] = _shapes(m, samples, [int(np.argmin(t)), i0, int(np.argmax(t))])
     v["curves"] = curves
     v["budget"] = budget
     val = Validation(**v)
-    at = _gap_at(judged, t, geo) if bearing is not None else None  # the bodies the bearing pins do not join
-    return val.model_copy(update={"checks": _checks(val, contact_inside, budget, material, bearing, at)})
+    return val.model_copy(update={"checks": _checks(val, contact_inside, budget, material, bearing)})
 
 
 def _gaps(m: Model, samples: list[Sample]):
-    """Every two drawn bodies' gap at every step (memsyn_cli.validation.gaps), None without the polygons."""
+    """Every two drawn bodies' gap at every step (memsyn_cli.validation.gaps), None without the polygons; the
+    two bodies a bearing pin joins away from its pin and socket (gaps.bearing_region taken out of both: that
+    contact is modelled and judged by memsyn_cli.validation.contact)."""
     if not m.polygons:
         return None
     q = np.array([s.state.q[:3 * m.bodies.n] for s in samples])
-    return gp.measure(m.polygons, m.index, m.bodies.refs, q, gp.pairs_of(m.polygons, m.hinges), m.arc_tolerance_um)
+    return gp.measure(m.polygons, m.index, m.bodies.refs, q, gp.pairs_of(m.polygons, m.hinges), m.arc_tolerance_um,
+                      cut=_bearing_cut(m))
+
+
+def _place(m: Model, sample: Sample, geo, key: str) -> tuple[float, float] | None:
+    """Where the pair `key` (a joint, or "a–b") meets at `sample`, as _gaps measures it (None without polygons)."""
+    pair = None if geo is None else next((p for p in geo.pairs if (p.joint or f"{p.a}–{p.b}") == key), None)
+    if pair is None:
+        return None
+    return gp.place(m.polygons, m.index, m.bodies.refs, sample.state.q[:3 * m.bodies.n], pair, cut=_bearing_cut(m))
+
+
+def _bearing_cut(m: Model) -> dict:
+    """joint -> its bearing pin's region (gaps.bearing_region), for every bearing pin of the model."""
+    by_joint = {h.joint: h for h in m.hinges}
+    return {c.joint: gp.bearing_region(by_joint[c.joint], m.arc_tolerance_um) for c in m.device.contacts}
 
 
 def _gap_at(gaps_all: dict, t: np.ndarray, geo) -> dict | None:
@@ -578,9 +595,9 @@ def _position_check(v: Validation, budget: dict):
                  f"PRB linkage by up to {v.path_error_um_max or 0:.3g} µm)")
 
 
-def _checks(v: Validation, contact_inside: bool, budget: dict, material, bearing=None, judged_at=None) -> list:
-    """`bearing`: with bearing pins, their validation-contact (memsyn_cli.validation.contact.bearing_check), and
-    `judged_at` where the smallest gap of the other bodies is (_gap_at)."""
+def _checks(v: Validation, contact_inside: bool, budget: dict, material, bearing=None) -> list:
+    """`bearing`: with bearing pins, their validation-contact (memsyn_cli.validation.contact.bearing_check);
+    the gaps are then validation-gap's."""
     out = [check("validation-converged", v.converged,
                  f"the device reached equilibrium at all {v.steps} steps over input "
                  f"[{v.input_range_deg[0]:.2f}, {v.input_range_deg[1]:.2f}]°" if v.converged else
@@ -598,24 +615,37 @@ def _checks(v: Validation, contact_inside: bool, budget: dict, material, bearing
     out.append(check("validation-strain", v.peak_strain_max <= material.strain_limit,
                      f"peak strain {v.peak_strain_max:.3%} (joint {worst.joint}, axial and bending under the "
                      f"joint forces) over the motion × margin; limit {material.strain_limit:.2%}", worst.joint))
-    if bearing is not None:  # the bearing pins bear by design; every other two bodies keep a gap
-        return out + [bearing, _contact_check(v, contact_inside, "validation-gap", judged_at)]
+    if bearing is not None:  # the bearing pins bear by design; the rest of every two bodies keeps a gap
+        return out + [bearing, _contact_check(v, contact_inside, bearing=frozenset(v.curves.get("bearing", ())))]
     return out + [_contact_check(v, contact_inside)]
 
 
-def _contact_check(v: Validation, contact_inside: bool, name: str = "validation-contact", at: dict | None = None):
+def _contact_check(v: Validation, contact_inside: bool, *, bearing: frozenset[str] | None = None):
     """No two rigid bodies touch anywhere over the motion × margin (issue 20: the margin is the hard stop the
-    model does not contain); with bearing pins (`name` validation-gap, `at` the smallest of those gaps) the
-    bodies their pins do not join."""
-    c, at = v.contact, at or v.min_gap_at or {}
-    where = f"joint {at['joint']} (pin and socket)" if "joint" in at else f"bodies {at.get('bodies', '?')}"
+    model does not contain): validation-contact; with bearing pins (`bearing`: their joints) validation-gap,
+    the two bodies a pin joins judged away from its pin and socket (their contact is validation-contact's),
+    the place of the smallest gap named."""
+    c, at = v.contact, v.min_gap_at or {}
+    away = lambda j: "two bodies away from its pin and socket" if j in bearing else "two bodies"  # noqa: E731
+    if "joint" not in at:
+        where = f"bodies {at.get('bodies', '?')}"
+    else:
+        where = f"joint {at['joint']} " + (f"(its {away(at['joint'])})" if bearing is not None else "(pin and socket)")
+    if bearing is not None and at.get("xy_um") is not None:
+        where += f" at ({at['xy_um'][0]:.1f}, {at['xy_um'][1]:.1f}) µm (drawn frame, moved)"
     what = "pin-socket gap" if at.get("measure") != "polygons" else "gap between the moved bodies' polygons"
     gap = at.get("gap_um", v.min_gap_um)
     detail = (f"smallest {what} {gap:.2f} µm, {where} at input {at.get('input_deg', 0.0):+.2f}° (step "
               f"{at.get('step', 0)}), over input [{v.input_range_deg[0]:.2f}, {v.input_range_deg[1]:.2f}]° (the motion "
               f"[{v.motion_range_deg[0]:.2f}, {v.motion_range_deg[1]:.2f}]° × the range margin)")
     if c:
-        what = f"joint {c.joint}'s pin meets its socket" if "–" not in c.joint else f"bodies {c.joint} meet"
+        if "–" in c.joint:
+            what = f"bodies {c.joint} meet"
+        else:
+            what = f"joint {c.joint}'s " + (f"{away(c.joint)} meet" if bearing is not None else "pin meets its socket")
+        if bearing is not None and c.xy_um is not None:
+            what += f" at ({c.xy_um[0]:.1f}, {c.xy_um[1]:.1f}) µm"
         detail += (f"; {what} at input {c.input_deg:+.2f}°"
                    + (" inside the motion" if contact_inside else " in the margin beyond the motion"))
+    name = "validation-contact" if bearing is None else "validation-gap"
     return check(name, c is None, detail, c.joint if c else None)

@@ -18,7 +18,8 @@ from memsyn_cli.checks import check
 from memsyn_cli.validation import analysis as an
 from memsyn_cli.validation.model import Validation
 
-JUDGED = ("validation-converged", "validation-target", "validation-strain", "validation-contact")
+# validation-gap: with bearing pins, the bodies' gaps (away from the pins: validation.gaps.bearing_region)
+JUDGED = ("validation-converged", "validation-target", "validation-strain", "validation-contact", "validation-gap")
 
 
 def march_from(m, nominal: list) -> tuple[list, bool]:

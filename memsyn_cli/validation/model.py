@@ -20,6 +20,8 @@ class Contact(Strict):
     step: int  # index into curves (first step, marching out from the drawn configuration, where a gap closes)
     joint: str
     input_deg: float  # the primary input's rotation there, from the drawn configuration
+    # with bearing pins (validation-gap): where the two bodies meet there (drawn frame, moved; a point of their overlap)
+    xy_um: tuple[float, float] | None = None
 
 
 class HingeValidation(Strict):
