@@ -110,16 +110,21 @@ def test_roll_up_full_circle():
 
 
 def test_tangent_is_consistent():
+    """The banded tangent, in both layouts the solver uses (pbsv's upper band, gbsv's general band), is
+    the central-difference derivative of the internal forces, and symmetric."""
     b = B.arc((0, 0), 100.0, -90, 200, 5.0, D, MAT)
     model = cr._Model(cr.mesh(b, 12, shear=True))
     rng = np.random.default_rng(3)
     U = np.r_[np.zeros((1, 3)), rng.normal(size=(12, 3)) * [5.0, 5.0, 0.4]]
-    _, _, _, ab = model.forces(U, True)
+    _, _, _, (upper, ab) = model.forces(U, True)
     n = model.ndof
     K = np.zeros((n, n))
     for j in range(n):
         for i in range(max(0, j - 5), min(n, j + 6)):
             K[i, j] = ab[10 + i - j, j]  # gbsv layout: 2 kl + ku + i - j
+    for j in range(n):
+        for i in range(max(0, j - 5), j + 1):
+            assert upper[5 + i - j, j] == pytest.approx(K[i, j], rel=1e-12, abs=1e-12 * np.abs(K).max())  # kd + i - j
     h = 1e-6
     Kfd = np.empty((n, n))
     for j in range(n):
@@ -284,3 +289,18 @@ def test_element_law_of_the_frame_matches_the_independent_forces():
                                                 U[1:, 2] + s * d[:, 5]).fe[k]
             fd = (ends(1) - ends(-1)) / (2 * h)
             assert np.abs(Ke[k][:, j] - fd).max() <= 1e-6 * np.abs(Ke[k]).max()
+
+
+def test_past_the_euler_load_the_lu_fallback_finds_the_independent_equilibrium(monkeypatch):
+    """A straight column pushed to 1.5× its Euler load (with a small side load) has an indefinite tangent on
+    its way: Cholesky (pbsv) refuses it and the solver falls back to LU with pivoting (gbsv) on the general
+    band; the equilibrium it reaches equals the independent writing's to 1e-12 µm."""
+    calls = []
+    general = cr._Model.band_general
+    monkeypatch.setattr(cr._Model, "band_general", lambda self: calls.append(1) or general(self))
+    L, EI = 100.0, 1.0e4
+    m = cr.straight_mesh(L, 16, EI, 1e8)
+    wrench = (-1.5 * math.pi**2 * EI / (4 * L**2), 1e-3, 0.0)
+    res = cr.solve(m, wrench, steps=10)
+    assert res.converged and calls
+    assert np.abs(res.steps[-1].tip - _independent_tip(m, wrench)).max() <= 1e-12

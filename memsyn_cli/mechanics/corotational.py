@@ -16,7 +16,8 @@ global internal force is f = Bᵀ (N, M1, M2) and the consistent tangent is
 (Crisfield, Non-linear FE Analysis of Solids and Structures, vol. 1, §7.3; Battini 2002).
 The chord angle β is taken on the 2π branch nearest β0 + (θ1 + θ2)/2, so rotations of any
 size (the roll-up's 2π) are exact and unambiguous. Node 0 is clamped; the end wrench (F_x, F_y, M) is a dead load at the last node.
-The banded tangent (half-bandwidth 5) is solved by LAPACK gbsv with BLAS pinned to one thread.
+The banded tangent (half-bandwidth 5) is solved by LAPACK's band Cholesky (pbsv), or LU (gbsv)
+where it is indefinite, with BLAS pinned to one thread.
 """
 
 from __future__ import annotations
@@ -136,15 +137,19 @@ class _Model:
     """A clamped chain's element law, residual and banded tangent, fused (built once per solve).
 
     At the sizes the validation uses (16 elements per beam) the solve is bound by the number of
-    NumPy calls per Newton iteration, not by arithmetic. So the state, the load and the residual
-    live in buffers of this object, every slice of them made once here, and the state is kept as
-    the nodes' current positions and rotations P = (x, y, θ) (the chords are one subtraction).
-    The element law is written in complex numbers: a chord dz = dx + i dy gives its length,
-    direction e = dz/|dz| and rotation in one call each, and the end forces are f = (i q - N) e.
-    With φ the chord's rotation relative to the mean of its nodes' rotations, θ̄1,2 = ∓Δθ/2 - φ,
-    so M1,2 = ∓(k11 - k12) Δθ/2 - (k11 + k12) φ (one (2, E) product) and q = (M1 + M2)/l =
-    -2 (k11 + k12) φ/l. The tangent's translational block is one complex product (see `band`), put
-    into the band with the constant rotational block by one small matrix product and one bincount.
+    NumPy calls per Newton iteration, not by arithmetic. So every array of an iteration is a buffer
+    of this object, written in place (`out=`) through views made once here: the state P = (x, y, θ)
+    of the nodes, its positions seen as complex numbers z = x + i y, the load, the residual, the
+    element quantities and the band. The element law is written in complex numbers: a chord
+    dz = z_b - z_a gives its length, direction e = dz/|dz| and rotation in one call each, and the end
+    forces are f = (i q - N) e. With φ the chord's rotation relative to the mean of its nodes'
+    rotations, θ̄1,2 = ∓Δθ/2 - φ, so M1,2 = m ∓ a with m = -(k11 + k12) φ, a = (k11 - k12) Δθ/2, and
+    q = (M1 + M2)/l = 2m/l. Per element, Q = (f, a, m) gives the nodes' internal forces by one product
+    (`_RESIDUAL`), as Z = (A, w, κ e, k11, k12) gives the tangent's band (`_KE_UPPER`), each through a
+    window over the rows of elements K and K + 1 (node K + 1 ends the one and starts the other).
+    The tangent is symmetric (dead loads, consistent tangent) and, along the load path of a hinge,
+    positive definite: it is solved by Cholesky on LAPACK's upper band (pbsv), and by LU with pivoting
+    on the general band (gbsv) where Cholesky finds it indefinite (a buckled or near-buckled chain).
     """
 
     def __init__(self, m: Mesh):
@@ -154,80 +159,158 @@ class _Model:
         self.ndof = 3 * n  # node 0 clamped
         self.X3 = np.zeros((n + 1, 3))
         self.X3[:, :2] = m.X
-        self.kidx = _band_index(n)
-        kd2 = 0.5 * (el.k11 - el.k12)
-        self.kd2s, self.ikq = np.stack([-kd2, kd2]), -2j * el.ksum
+        self.kd2, self.e0 = 0.5 * (el.k11 - el.k12), el.e0c.conjugate()
+        self.K2 = np.stack([-el.ka, -2.0 * el.ksum], 1).ravel()  # u's parts to g's (see sections)
         Lc = float(np.sum(el.l0))  # the length scale of the tolerances (moments as forces at Lc)
         self.scale, self.dscale = np.ones(3 * n), np.full(3 * n, 1.0 / Lc)
         self.scale[2::3], self.dscale[2::3] = 1.0 / Lc, 1.0
         self.P = P = self.X3.copy()
-        self.R, self.F = np.empty(3 * n), np.zeros(3 * n)
-        R3, F3 = self.R.reshape(n, 3), self.F.reshape(n, 3)
-        self.views = (P[1:, :2], P[:-1, :2], P[:-1, 2], P[1:, 2], R3[:, :2], R3[:-1, :2], R3[:, 2], R3[:-1, 2],
-                      F3[:, :2], F3[:, 2])
-        self.d = np.empty((n, 2))
-        self.dz = self.d.view(complex)[:, 0]  # the chords, as complex numbers (a view of d)
-        self.Z = np.zeros((n, 4), complex)  # per element: A, w, κ e (see band) and k11 + i k12
-        self.Z[:, 3] = el.k11 + 1j * el.k12
-        self.Zf = self.Z.view(float)  # (n, 8): A, 0, Re w, Im w, κ c, κ s, k11, k12
-        self.pos = np.full(n + 1, m.X[0, 0] + 1j * m.X[0, 1])  # the predictor's nodes (node 0 fixed)
+        z = P[:, :2].view(complex)[:, 0]  # the nodes as complex numbers (a strided view of P)
+        self.state = (z[1:], z[:-1], P[:-1, 2], P[1:, 2], P[1:], P[:, 2], z[0])
+        self.R, self.F, self.tmp = np.empty(3 * n), np.zeros(3 * n), np.empty(3 * n)
+        self.R3 = self.R.reshape(n, 3)
+        C = np.zeros((9, n), complex)
+        self.dz, self.hm, self.ex, self.w, self.e, self.u, self.g, self.c, self.e2 = C
+        self.tm_neg = self.hm.imag  # -(θa + θb)/2, the imaginary part of hm (its real part stays 0)
+        self.l, self.dth, self.kap, self.b = np.empty((4, n))
+        self.phi, self.q, self.uf, self.gf = self.u.imag, self.g.imag, self.u.view(float), self.g.view(float)
+        # per element (f_x, f_y, a, m) and (b, ka/2, w, κ e, k11, k12) (A = b + ka/2: see band), and a
+        # zero row each: the windows Qw, Zw see the rows of elements K and K + 1 side by side
+        self.Q, self.Zf = np.zeros((n + 1, 4)), np.zeros((n + 1, 8))
+        self.Qw = np.ndarray((n, 8), float, self.Q, strides=(32, 8))
+        self.Zw = np.ndarray((n, 16), float, self.Zf, strides=(64, 8))
+        self.fv, self.a, self.mq = self.Q[:n, :2].view(complex)[:, 0], self.Q[:n, 2], self.Q[:n, 3]
+        self.Zf[:n, 1], self.Zf[:n, 6], self.Zf[:n, 7] = el.ka_half, el.k11, el.k12
+        Z = self.Zf.view(complex)
+        self.zcols = (self.Zf[:n, 0], Z[:n, 1], Z[:n, 2], self.c.real, self.c.imag)
+        self.T = np.empty((n, 18))  # the upper band, row K = node K + 1's three columns (6 rows each)
+        self.ab = self.T.reshape(3 * n, 6).T  # LAPACK's (6, 3n) upper band storage, Fortran order
+        # the predictor's history: up to three converged states as rows (log l, β - β0 per chord,
+        # interleaved, then θ per node), with their load factors and slots in the order converged
+        self.H = np.zeros((3, 3 * n + 1))
+        self.H[0, 0:2 * n:2] = np.log(el.l0)
+        self.history = [(0, 0.0)]
+        self.wv, self.v = np.zeros(3), np.empty(3 * n + 1)
+        self.v_parts = (self.v[:2 * n].view(complex), self.v[2 * n:])
 
-    def chords(self, P: np.ndarray) -> np.ndarray:
-        """The chords of the elements at state P, as complex numbers."""
-        return (P[1:, :2] - P[:-1, :2]).view(complex)[:, 0]
+    @property
+    def N(self) -> np.ndarray:
+        """The axial forces at the last `sections`."""
+        return -self.g.real
 
-    def _scatter(self, Ke: np.ndarray) -> np.ndarray:
-        return np.bincount(self.kidx, Ke.ravel(), minlength=16 * self.ndof + 1)[:-1].reshape(16, self.ndof)
+    @property
+    def M(self) -> np.ndarray:
+        """(M1, M2), the end moments at the last `sections`, (2, n)."""
+        M = np.empty((2, len(self.a)))
+        np.subtract(self.mq, self.a, out=M[0])
+        np.add(self.mq, self.a, out=M[1])
+        return M
 
     def sections(self) -> None:
-        """The element state at self.P: chord lengths l, directions e, N, (M1, M2) and φ."""
-        el, dz = self.el, self.dz
-        pb, pa, ta, tb = self.views[:4]
-        np.subtract(pb, pa, out=self.d)
-        self.l = l = np.abs(dz)
-        self.e = dz / l
+        """The element state at self.P: chord lengths l, u = (l - l0) + i φ, g = -N - 2 i (k11 + k12) φ
+        (i q l: divided by l in `residual`) and Q's a and m."""
+        el, dz, tm_neg, ex, w = self.el, self.dz, self.tm_neg, self.ex, self.w
+        zb, za, ta, tb = self.state[:4]
+        np.subtract(zb, za, out=dz)
         # φ = β - β0 - (θa + θb)/2 on (-π, π]: the chord angle on the branch nearest the mean nodal
         # rotation, so that a rotation of any size is unambiguous without history
-        w = dz * el.e0c * np.exp((ta + tb) * -0.5j)
-        self.phi = phi = np.arctan2(w.imag, w.real)
-        self.M = M = self.kd2s * (tb - ta)
-        M -= el.ksum * phi
-        self.N = el.ka * (l - el.l0)
+        np.add(ta, tb, out=tm_neg)
+        np.multiply(tm_neg, -0.5, out=tm_neg)
+        np.exp(self.hm, out=ex)
+        np.multiply(dz, el.e0c, out=w)
+        np.multiply(w, ex, out=w)
+        np.arctan2(w.imag, w.real, out=self.phi)
+        np.abs(dz, out=self.l)
+        np.subtract(self.l, el.l0, out=self.u.real)
+        np.multiply(self.uf, self.K2, out=self.gf)  # -ka (l - l0), -2 (k11 + k12) φ
+        np.subtract(tb, ta, out=self.dth)
+        np.multiply(self.kd2, self.dth, out=self.a)
+        np.multiply(self.q, 0.5, out=self.mq)
 
     def residual(self) -> None:
         """self.R = self.F - f_int(self.P) over the free dofs; keeps the element state for `band`."""
         self.sections()
-        Rf, Rf0, Rm, Rm0, Ff, Fm = self.views[4:]
-        M = self.M
-        g = self.ikq * self.phi / self.l - self.N  # i q - N
-        self.q = g.imag
-        fv = (g * self.e).view(float).reshape(-1, 2)  # end forces at the start node, global axes
-        np.add(Ff, fv, out=Rf)  # node k + 1 ends element k (end force -f_k) ...
-        Rf0 -= fv[1:]  # ... and starts element k + 1
-        np.subtract(Fm, M[1], out=Rm)
-        Rm0 -= M[0, 1:]
+        np.divide(self.q, self.l, out=self.q)  # g = i q - N
+        np.divide(self.dz, self.l, out=self.e)
+        np.multiply(self.g, self.e, out=self.fv)  # end forces at the start node, global axes
+        np.dot(self.Qw, _RESIDUAL, out=self.R3)
+        np.subtract(self.F, self.R, out=self.R)
+
+    def norm(self) -> float:
+        """The residual's norm, moments measured as forces at the length scale."""
+        np.multiply(self.R, self.scale, out=self.tmp)
+        return math.sqrt(np.dot(self.tmp, self.tmp))
+
+    def _element_tangents(self) -> None:
+        """Z's columns b (A = b + ka/2), w, κ e at the last `residual`.
+
+        The translational block T = ka e eᵀ + β p pᵀ - (q/l)(e pᵀ + p eᵀ) (Elements.tangent) is, with
+        e² = cos 2β + i sin 2β, A = (ka + β)/2 and w = ((ka - A) + i q/l) e²:
+        T_xx = A + Re w, T_yy = A - Re w, T_xy = Im w; the rotation couplings are ±κ p."""
+        el, l, e, kap, b = self.el, self.l, self.e, self.kap, self.b
+        bz, w, ke, cr, ci = self.zcols
+        np.divide(el.ksum, l, out=kap)
+        np.multiply(self.g.real, -0.5, out=b)
+        np.add(kap, b, out=b)
+        np.divide(b, l, out=bz)  # β/2 = (κ + N/2)/l
+        np.subtract(el.ka_half, bz, out=cr)
+        np.divide(self.q, l, out=ci)
+        np.multiply(e, e, out=self.e2)
+        np.multiply(self.c, self.e2, out=w)
+        np.multiply(kap, e, out=ke)
 
     def band(self) -> np.ndarray:
-        """The consistent tangent at the last `residual`, banded for gbsv (16 rows).
+        """The consistent tangent at the last `residual` in LAPACK's upper band storage (pbsv's, kd = 5),
+        (6, 3n) Fortran order: one product of the window (elements K, K + 1) of Z with _KE_UPPER."""
+        self._element_tangents()
+        np.dot(self.Zw, _KE_UPPER, out=self.T)
+        return self.ab
 
-        Its translational block T = ka e eᵀ + β p pᵀ - (q/l)(e pᵀ + p eᵀ) (Elements.tangent) is, with
-        e² = cos 2β + i sin 2β, A = (ka + β)/2 and w = ((ka - β)/2 + i q/l) e²:
-        T_xx = A + Re w, T_yy = A - Re w, T_xy = Im w; the rotation couplings are ±κ p."""
-        el, l, e, Z = self.el, self.l, self.e, self.Z
-        kap = el.ksum / l
-        A = el.ka_half + (kap + 0.5 * self.N) / l
-        Z[:, 0] = A
-        np.multiply((el.ka - A) + 1j * (self.q / l), e * e, out=Z[:, 1])
-        np.multiply(kap, e, out=Z[:, 2])
-        return self._scatter(self.Zf @ _KE_CHAIN)
+    def band_general(self) -> np.ndarray:
+        """The same tangent in gbsv's general band layout (16 rows, room for the fill-in)."""
+        n = self.m.elements
+        Ke = self.Zf[:n] @ _KE_MODEL
+        return np.bincount(_band_index(n), Ke.ravel(), minlength=16 * self.ndof + 1)[:-1].reshape(16, self.ndof)
 
     def forces(self, U: np.ndarray, tangent: bool):
-        """Internal force vector (free dofs), N, (M1, M2) and, if asked, the banded tangent at nodal
-        displacements U (n+1, 3)."""
+        """Internal force vector (free dofs), N, (M1, M2) and, if asked, the banded tangents (upper,
+        general) at nodal displacements U (n+1, 3)."""
         np.add(self.X3, U, out=self.P)
         self.F[:] = 0.0
         self.residual()
-        return -self.R, self.N, (self.M[0], self.M[1]), self.band() if tangent else None
+        bands = (self.band().copy(), self.band_general()) if tangent else None
+        M1, M2 = self.M
+        return -self.R, self.N, (M1, M2), bands
+
+    def remember(self, lam: float) -> None:
+        """Keep the converged state at self.P (its sections current) for the predictor."""
+        n = self.m.elements
+        slot = len(self.history) if len(self.history) < 3 else self.history.pop(0)[0]
+        row = self.H[slot]
+        np.log(self.l, out=row[0:2 * n:2])
+        np.subtract(self.phi, self.tm_neg, out=row[1:2 * n:2])  # β - β0 = φ + (θa + θb)/2
+        row[2 * n:] = self.P[:, 2]
+        self.history.append((slot, lam))
+
+    def predict(self, lam: float) -> None:
+        """self.P = the predictor at λ, in the elements' own variables: each chord's log (length and
+        angle) and each node's rotation extrapolated through the last two or three converged states
+        (λ_i, P_i) by Lagrange's polynomial, the nodes rebuilt from the clamp along the chords.
+        (Extrapolating the nodes' positions instead would shorten every chord that turns; the axial
+        stiffness, orders above the bending's, would make that the predictor's residual, and Newton
+        would need an iteration more per step. A couple turns every chord alike, linearly in λ: for
+        it the predictor is exact.)"""
+        ts = [t for _, t in self.history]
+        self.wv[:] = 0.0
+        for slot, t in self.history:  # the Lagrange basis at λ of each state
+            self.wv[slot] = math.prod((lam - u) / (t - u) for u in ts if u != t)
+        np.dot(self.wv, self.H, out=self.v)
+        (logd, rot), zb, th = self.v_parts, self.state[0], self.state[5]
+        np.exp(logd, out=self.dz)
+        np.multiply(self.dz, self.e0, out=self.dz)
+        self.dz[0] += self.state[6]  # from the clamped node
+        np.add.accumulate(self.dz, out=zb)
+        th[:] = rot
 
 
 @dataclass(frozen=True)
@@ -263,6 +346,42 @@ _KE_PATTERN = _ke_pattern()
 _KE_LINEAR = np.array([[1, 0, 1, 0, 0], [0, 0, 0, 0, 0], [1, 0, -1, 0, 0], [0, 1, 0, 0, 0], [0, 0, 0, 0, -1],
                        [0, 0, 0, 1, 0]], float) @ _KE_PATTERN[:5]
 _KE_CHAIN = np.r_[_KE_LINEAR, _KE_PATTERN[5:]]  # (8, 36): and the rotational block from (k11, k12)
+_KE_MODEL = _KE_CHAIN.copy()  # _Model's Zf: A = b + ka/2 from two columns
+_KE_MODEL[1] = _KE_MODEL[0]
+
+
+def _upper_pattern() -> np.ndarray:
+    """(16, 18): the upper band's three columns of free node K (Fortran order: the node's column c,
+    then the row r = kd + i - j, kd = 5) from Zf of elements K (its end b's block and its coupling
+    to node K, its end a) and K + 1 (its end a's block), the window `_Model.Zw`. The three entries
+    of each node's columns that reach two nodes back stay zero; those of the first node reaching
+    the clamp are outside the matrix, where LAPACK does not read."""
+    Ke = _KE_MODEL.reshape(8, 6, 6)
+    W = np.zeros((2, 8, 3, 6))
+    for c in range(3):
+        for cp in range(3):
+            if cp <= c:
+                W[0, :, c, 5 + cp - c] = Ke[:, 3 + cp, 3 + c]
+                W[1, :, c, 5 + cp - c] = Ke[:, cp, c]
+            W[0, :, c, 2 + cp - c] = Ke[:, cp, 3 + c]
+    return W.reshape(16, 18)
+
+
+_KE_UPPER = _upper_pattern()
+
+
+def _residual_pattern() -> np.ndarray:
+    """(8, 3): a node's internal forces (x, y, θ) from Q = (f_x, f_y, a, m) of the element it ends (K)
+    and of the one it starts (K + 1): -f_K + f_K+1 and M2_K + M1_K+1 = (m + a)_K + (m - a)_K+1."""
+    W = np.zeros((2, 4, 3))
+    W[0, 0, 0] = W[0, 1, 1] = -1.0
+    W[1, 0, 0] = W[1, 1, 1] = 1.0
+    W[0, 2, 2] = W[0, 3, 2] = W[1, 3, 2] = 1.0
+    W[1, 2, 2] = -1.0
+    return W.reshape(8, 3)
+
+
+_RESIDUAL = _residual_pattern()
 
 
 class Elements:
@@ -370,81 +489,70 @@ def solve(m: Mesh, wrench, steps: int = 10, factors=None, tol: float = 1e-10, ma
     model = _Model(m)
     F = np.zeros(model.ndof)
     F[-3:] = wrench
-    ref = float(np.linalg.norm(F * model.scale))
+    ref = math.sqrt(np.dot(F * model.scale, F * model.scale))
     lam_list = np.arange(1, steps + 1) / steps if factors is None else np.asarray(factors, float)
-    P = model.X3.copy()  # the nodes' positions and rotations
+    P = model.X3.copy()  # the last converged state: the nodes' positions and rotations
     out, ok, lam_done = [], True, 0.0
-    prev = []  # the converged states before the last (up to two, (P, λ)): the predictor's
-    gbsv = lapack.get_lapack_funcs("gbsv", dtype=np.float64)
-    newton = lambda guess, lam: _newton(model, guess, lam * F, max(abs(lam) * ref, 1e-300), tol, max_iter, gbsv)  # noqa: E731
+    solvers = lapack.get_lapack_funcs(("pbsv", "gbsv"), dtype=np.float64)
+
+    def newton(lam, start):
+        if start is not None:
+            model.P[:] = start
+        np.multiply(F, lam, out=model.F)
+        return _newton(model, max(abs(lam) * ref, 1e-300), tol, max_iter, solvers)
+
     with single_thread():
         for target in lam_list:
             dl, cuts = target - lam_done, 0
             while ok and lam_done < target:
                 lam = target if lam_done + dl >= target - 1e-14 * abs(target) else lam_done + dl
-                guess = _predict(model, [*prev, (P, lam_done)], lam) if prev else P
-                Ptry, iters, res, conv = newton(guess, lam)
-                if not conv and prev:  # the extrapolation overshot: start from the last state
-                    Ptry, iters, res, conv = newton(P, lam)
+                extrapolated = len(model.history) > 1
+                if extrapolated:
+                    model.predict(lam)
+                iters, res, conv = newton(lam, None if extrapolated else P)
+                if not conv and extrapolated:  # the extrapolation overshot: start from the last state
+                    iters, res, conv = newton(lam, P)
                 if conv:
-                    prev = [*prev[-1:], (P, lam_done)]
-                    P, lam_done = Ptry, lam
+                    model.remember(lam)
+                    P, lam_done = model.P.copy(), lam
                 else:
                     dl, cuts = dl / 2, cuts + 1
                     ok = cuts <= max_cuts
             if not ok:
                 break
-            out.append(Step(float(target), P - model.X3, model.N, model.M[0], model.M[1], iters, res))
+            M1, M2 = model.M
+            out.append(Step(float(target), P - model.X3, model.N, M1, M2, iters, res))
     return Result(m, tuple(float(v) for v in wrench), tuple(out), ok)
 
 
-def _predict(model: _Model, states: list, lam: float) -> np.ndarray:
-    """The predictor in the elements' own variables: each chord's log (length and angle) and each
-    node's rotation extrapolated to λ through the last two or three converged states (λ_i, P_i) by
-    Lagrange's polynomial, the nodes rebuilt from the clamp along the chords. (Extrapolating the
-    nodes' positions instead would shorten every chord that turns; the axial stiffness, orders above
-    the bending's, would make that the predictor's residual, and Newton would need an iteration more
-    per step. A couple turns every chord alike, linearly in λ: for it the predictor is exact.)"""
-    (P, t2), ts = states[-1], [t for _, t in states[:-1]]
-    w = [math.prod((lam - u) / (t - u) for u in (*ts, t2) if u != t) for t in ts]  # the basis at λ of each earlier state
-    d2 = model.chords(P)
-    logd, rot = 0.0, P[:, 2].copy()
-    for wk, (Pk, _) in zip(w, states[:-1]):  # f(λ) = f2 + Σ w_k (f_k - f2), the weights summing to one
-        logd = logd + wk * np.log(model.chords(Pk) / d2)
-        rot += wk * (Pk[:, 2] - P[:, 2])
-    out = np.empty_like(P)
-    np.cumsum(d2 * np.exp(logd), out=model.pos[1:])
-    model.pos[1:] += model.pos[0]
-    out[:, :2] = model.pos.view(float).reshape(-1, 2)
-    out[:, 2] = rot
-    return out
-
-
-def _newton(model: _Model, P0, Fext, ref, tol, max_iter, gbsv):
-    """Newton at one load (ref: the norm of the scaled load) from state P0; returns (P, iterations,
-    residual, converged), the model's N and M those at P when converged."""
-    P, R, scale, dscale = model.P, model.R, model.scale, model.dscale
-    P[:] = P0
-    model.F[:] = Fext
+def _newton(model: _Model, ref, tol, max_iter, solvers):
+    """Newton at the model's load (ref: the norm of the scaled load) from its state P; returns
+    (iterations, residual, converged), the model's P, N and M those at the last iterate, its sections
+    current there when converged."""
+    pbsv, gbsv = solvers
+    R, R3, tmp, dscale, P1 = model.R, model.R3, model.tmp, model.dscale, model.state[4]
+    big = 1e-20 * len(R)  # ‖x‖² above it: some |x_i| > 1e-10
     res = math.inf
     for it in range(1, max_iter + 1):
         model.residual()
-        r = R * scale
-        res = math.sqrt(r @ r) / ref
+        res = model.norm() / ref
         if res <= tol:
-            return P.copy(), it - 1, res, True
-        # the band has gbsv's 2 kl + ku + 1 rows; R is rebuilt next iteration: solve in place
-        _, _, x, info = gbsv(5, 5, model.band(), R, overwrite_ab=1, overwrite_b=1)
-        step = float(np.abs(x * dscale).max())  # NaN or inf if the solve broke down
-        if info != 0 or not math.isfinite(step):
-            return P.copy(), it, res, False
-        P[1:] += x.reshape(-1, 3)
+            return it - 1, res, True
+        # R is rebuilt next iteration: solve in place
+        _, x, info = pbsv(model.band(), R, overwrite_ab=1, overwrite_b=1)
+        if info > 0:  # not positive definite (R is untouched then): LU with pivoting
+            _, _, x, info = gbsv(5, 5, model.band_general(), R, overwrite_ab=1, overwrite_b=1)
+        np.multiply(x, dscale, out=tmp)
+        step2 = float(np.dot(tmp, tmp))  # NaN or inf if the solve broke down
+        if info != 0 or not math.isfinite(step2):
+            return it, res, False
+        np.add(P1, R3 if x is R else x.reshape(-1, 3), out=P1)
         # Round-off floors the residual near eps·EA/ref. Newton converges quadratically, so once
         # a correction is below 1e-10 of the length scale (and 1e-10 rad), the error left after it
         # is of order its square (times the conditioning): converged, with N and M evaluated there.
         # The first correction counts too: from a predictor right to round-off (a couple turns
         # every chord alike, and the predictor in the chords' log is then exact) it is ~1e-16.
-        if step <= 1e-10:
+        if step2 <= 1e-20 or (step2 <= big and np.abs(tmp).max() <= 1e-10):  # max |x_i| <= 1e-10
             model.sections()
-            return P.copy(), it, res, True
-    return P.copy(), max_iter, res, False
+            return it, res, True
+    return max_iter, res, False
