@@ -64,11 +64,18 @@ CASES.append(Case(name="mechanics.multibeam_joint", run=multibeam_joint, target_
 
 
 # ---- issue 21 item 13: the co-rotational solve at the size the validation uses (16 elements per beam),
-# side by side with OpenSeesPy (the bench extra) at 16 and 64 elements
+# side by side with OpenSeesPy (the bench extra) at 16 and 64 elements. The same problem solved the same
+# way: the same nodes, EA and EI per element (no shear term), corotational elastic beams, node 0 clamped,
+# the end wrench a dead load in 10 equal load steps of full Newton with the consistent tangent and a band
+# solver, each timed from its mesh to the tip (building its model included). They differ in where a step
+# starts and when it stops: memsyn extrapolates from the converged steps (in the chords' log) and stops at
+# |R| <= 1e-10 |F| or a correction <= 1e-10 L; OpenSeesPy starts from the last step and stops at
+# |du| <= 1e-12 (NormDispIncr). Both end at round-off: the note gives both Newton counts and the tips' gap.
 
-def _opensees_cantilever(mesh, wrench, steps=10):
+def _opensees_cantilever(mesh, wrench, steps=10, iterations=False):
     """The same mesh as corotational elasticBeamColumn elements in OpenSeesPy, node 1 clamped, the wrench
-    on the last node in `steps` load steps of Newton (NormDispIncr 1e-12): the tip (Δx, Δy, Δθ)."""
+    on the last node in `steps` load steps of Newton (NormDispIncr 1e-12): the tip (Δx, Δy, Δθ), and with
+    `iterations` the Newton iterations over the steps (counted step by step: not the timed way)."""
     import ctypes
     import importlib.util
     import os
@@ -100,6 +107,12 @@ def _opensees_cantilever(mesh, wrench, steps=10):
     ops.algorithm("Newton")
     ops.integrator("LoadControl", 1.0 / steps)
     ops.analysis("Static")
+    if iterations:
+        count = 0
+        for _ in range(steps):
+            ops.analyze(1)
+            count += ops.testIter()
+        return [ops.nodeDisp(len(mesh.X), k) for k in (1, 2, 3)], count
     ops.analyze(steps)
     return [ops.nodeDisp(len(mesh.X), k) for k in (1, 2, 3)]
 
@@ -109,12 +122,14 @@ COUPLE, WRENCH = (0.0, 0.0, 1.0e5), (20.0, -50.0, 1.0e5)
 
 
 def _tip_note(r, mesh, wrench):
-    """Newton iterations, and the tip against OpenSeesPy's where it is installed."""
+    """Newton iterations, and the tip and iterations against OpenSeesPy's where it is installed."""
     note = f"newton={sum(s.iterations for s in r.steps)}"
     try:
-        return note + f", |tip - OpenSeesPy| {max(abs(a - b) for a, b in zip(r.steps[-1].tip, _opensees_cantilever(mesh, wrench))):.1e}"
+        tip, count = _opensees_cantilever(mesh, wrench, iterations=True)
     except ImportError:
         return note
+    gap = max(abs(a - b) for a, b in zip(r.steps[-1].tip, tip))
+    return note + f" (OpenSeesPy {count}), 10 steps each, |tip - OpenSeesPy| {gap:.1e} µm"
 
 
 CASES += [

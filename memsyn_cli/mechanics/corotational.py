@@ -160,8 +160,10 @@ class _Model:
         self.X3 = np.zeros((n + 1, 3))
         self.X3[:, :2] = m.X
         self.kd2, self.e0 = 0.5 * (el.k11 - el.k12), el.e0c.conjugate()
-        self.K2 = np.stack([-el.ka, -2.0 * el.ksum], 1).ravel()  # u's parts to g's (see sections)
-        Lc = float(np.sum(el.l0))  # the length scale of the tolerances (moments as forces at Lc)
+        self.K2 = np.empty(2 * n)  # u's parts to g's (see sections)
+        np.negative(el.ka, out=self.K2[0::2])
+        np.multiply(el.ksum, -2.0, out=self.K2[1::2])
+        Lc = float(el.l0.sum())  # the length scale of the tolerances (moments as forces at Lc)
         self.scale, self.dscale = np.ones(3 * n), np.full(3 * n, 1.0 / Lc)
         self.scale[2::3], self.dscale[2::3] = 1.0 / Lc, 1.0
         self.P = P = self.X3.copy()
@@ -403,10 +405,14 @@ class Elements:
         k = m.EI / (self.l0 * (1.0 + phi))
         self.k11, self.k12 = k * (4 + phi), k * (2 - phi)
         self.ksum = self.k11 + self.k12
-        self.kconst = self.k11[:, None] * _KE_PATTERN[5] + self.k12[:, None] * _KE_PATTERN[6]  # (E, 36) rotational
         self.ka = m.EA / self.l0
         self.ka_half = 0.5 * self.ka
         self.EA, self.EI = m.EA, m.EI
+
+    @functools.cached_property
+    def kconst(self) -> np.ndarray:
+        """(E, 36): the tangents' constant rotational block [[k11, k12], [k12, k11]] (built on first use)."""
+        return self.k11[:, None] * _KE_PATTERN[5] + self.k12[:, None] * _KE_PATTERN[6]
 
     def evaluate(self, X, U) -> "ElementState":
         """Chain connectivity: element e from node e to node e+1."""
