@@ -234,3 +234,35 @@ def test_the_failure_advice_names_the_hinge_keys_that_apply():
     chosen = api.spec_from_dict({**data, "hinges": {"type": "auto", "contact": "bearing"}})
     text = advice(chosen, j)
     assert "hinges.type" not in text and "hinges.contact" not in text
+
+
+def test_a_jump_stopped_by_the_die_ceiling_judges_the_scales_it_skipped():
+    """specs/function_log10.yaml (design.max_die_um 2.6 mm): a candidate whose validated miss makes it jump to a scale
+    where its die exceeds the ceiling is judged at the standard scales it skipped, largest first, until one passes
+    (read off the example's own record, design_loop[]: linkage #6 jumped from 2.5 to 6, over the ceiling there, and
+    passes at 5, the design chosen, 2491 × 1414 µm)."""
+    from memsyn_cli import scale as scales
+    from tests.conftest import ROOT, design
+
+    d = design(ROOT / "specs" / "function_log10.yaml")
+    assert d.passed
+    ceiling = d.spec["design"]["max_die_um"]
+    assert d.design.die_um[0] <= ceiling[0] and d.design.die_um[1] <= ceiling[1]
+    capped = 0
+    for rank in {r.candidate for r in d.design_loop}:
+        mine = [r for r in d.design_loop if r.candidate == rank]
+        for k, r in enumerate(mine):
+            if "design-max-die" not in r.failed:
+                continue
+            missed = [q.scale for q in mine[:k] if q.reached == "validated" and q.scale < r.scale]
+            if not missed:
+                continue
+            skipped = [s for s in scales.SCALES if max(missed) < s < r.scale]
+            judged = {q.scale for q in mine[k + 1:]}
+            passed_at = [q.scale for q in mine[k + 1:] if q.passed]
+            want = [s for s in skipped if not passed_at or s >= max(passed_at)]  # largest first, until one passes
+            assert set(want) <= judged, (rank, r.scale, skipped, sorted(judged))
+            capped += 1
+    assert capped  # the case happens on this example
+    chosen = [c for c in d.candidates if c.rank == d.design.chosen][0]
+    assert chosen.scale < max(r.scale for r in d.design_loop if r.candidate == chosen.rank)
