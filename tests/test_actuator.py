@@ -169,7 +169,7 @@ def test_side_stiffness_of_the_drawn_comb_is_its_closed_form(soi):
 
 def _drc(layout, spec, bodies):
     return drc.check(drc.layers_of_layout(layout), drc.rules_for(spec.process, spec.layout.arc_tolerance_um), bodies,
-                     drc.tagged_of_layout(layout))
+                     drc.tagged_of_layout(layout), written=True)
 
 
 def test_the_comb_is_drawn_isolated_drc_and_net_clean_on_soi(soi):

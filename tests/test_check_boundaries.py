@@ -103,6 +103,20 @@ def test_drc_vertices_4000_passes_4001_fails():
     assert len(hits) == 1 and hits[0].value == 4001 and hits[0].limit == 4000
 
 
+def test_drc_vertices_of_a_layout_are_the_boundaries_the_writers_make(monkeypatch):
+    """A layout's polygon (design.json) is judged as the GDS/DXF writers write it (`written=True`): a
+    9000-gon is written as boundaries of at most 4000 (memsyn_cli.export.rings, the one splitter), so it
+    passes; with the writers' limit moved to 8000 its boundaries are over 4000 and the rule sees it."""
+    from memsyn_cli.export import rings
+
+    layers = {"device": [_item(_ngon(9000))]}
+    vertices = lambda: [v for v in drc.check(layers, RULES, None, written=True).violations if v.rule == "vertices"]  # noqa: E731
+    assert not vertices()
+    monkeypatch.setattr(rings, "MAX_POINTS", 8000)
+    (hit,) = vertices()
+    assert 4500 <= hit.value <= 8000 and hit.limit == 4000
+
+
 # ---------------------------------------------------------------- the drawing (memsyn_cli/layout/build.py)
 
 G, TOL, W = 5.0, 0.05, 3.0  # trench, arc tolerance, minimum line of the hand-made bodies

@@ -77,16 +77,43 @@ def test_fillet_shortening_closed_form_limits():
         assert 0 < geometry.fillet_shortening(r, 3.0) < r
 
 
-def test_large_polygon_split_into_pieces_that_merge_back():
-    from memsyn_cli.layout.build import _polys
-    from memsyn_cli.layout.drc import outline_vertices
+def _fine_ring(n: int, r_out: float, r_in: float) -> np.ndarray:
+    """A fine circle whose vertices alternate between two radii, so that no vertex can go (the layout's
+    1.5 nm tidy keeps every one: the vertex count is the one drawn)."""
+    t = np.linspace(0, 2 * math.pi, n, endpoint=False)
+    r = np.where(np.arange(n) % 2, r_in, r_out)
+    return np.c_[r * np.cos(t), r * np.sin(t)]
 
-    t = np.linspace(0, 2 * math.pi, 9000, endpoint=False)
-    r = np.where(np.arange(9000) % 2, 490.0, 500.0)  # a 9000-vertex star: no vertex can go
-    disc = Polygon(np.c_[r * np.cos(t), r * np.sin(t)])
-    pieces = _polys(disc, "link:x")
-    assert len(pieces) > 1
-    assert all(outline_vertices(np.asarray(p.exterior), [np.asarray(h) for h in p.holes]) <= 4000 for p in pieces)
-    merged = shapely.union_all([Polygon(p.exterior, p.holes) for p in pieces])
-    # one body again, the same as the star to the snapping (at most half a nm along its outline)
-    assert isinstance(merged, Polygon) and merged.symmetric_difference(disc).area < 0.5e-3 * disc.length
+
+def test_a_large_polygon_is_kept_whole_and_only_the_writers_split_it(tmp_path):
+    """One splitter (issue 21): a 9000-vertex body with a hole (8000 outside, 1000 round the hole: 9002 as
+    one keyhole) stays one polygon in the layout model (design.json), the DRC judges the boundaries the
+    writers make of it, and mask.gds written and read back is the same silicon, every boundary at most
+    4000 vertices."""
+    import gdstk
+
+    from memsyn_cli.export import gds
+    from memsyn_cli.layout import drc
+    from memsyn_cli.layout.build import written
+    from memsyn_cli.layout.model import LayerData, Layout
+
+    body = Polygon(_fine_ring(8000, 500.0, 490.0), [_fine_ring(1000, 100.0, 95.0)])
+    pieces = written(body, "link:x")
+    assert len(pieces) == 1 and (len(pieces[0].exterior), [len(h) for h in pieces[0].holes]) == (8000, [1000])
+    drawn = Polygon(pieces[0].exterior, pieces[0].holes)
+    assert drawn.symmetric_difference(body).area < 0.5e-3 * body.length  # the 1 nm snapping only
+    layout = Layout(layers={"device": LayerData(layer=1, polygons=pieces)})
+    rules = drc.Rules(min_line_um=2.0, min_trench_um=4.0, grace_um=1e-3, depth_um=20.0, max_aspect=10.0,
+                      min_area_um2=1.0, min_hole_um2=1.0)
+    judged = lambda layers, **kw: [v for v in drc.check(layers, rules, None, **kw).violations if v.rule == "vertices"]  # noqa: E731
+    assert not judged(drc.layers_of_layout(layout), written=True)  # as the writers write it
+    (whole,) = judged(drc.layers_of_layout(layout))  # as one boundary it would be too long
+    assert whole.value == 9002
+    gds.write(layout, "big", tmp_path / "big.gds")
+    (cell,) = gdstk.read_gds(str(tmp_path / "big.gds")).top_level()
+    assert len(cell.polygons) >= 3 and max(len(p.points) for p in cell.polygons) <= 4000
+    back = drc.layers_of_gds(tmp_path / "big.gds", {"device": (1, 0)})
+    assert not judged(back)  # the file's own boundaries
+    silicon = shapely.union_all([Polygon(e, h) for e, h, _ in back["device"]])
+    assert isinstance(silicon, Polygon) and len(silicon.interiors) == 1
+    assert silicon.symmetric_difference(drawn).area < 1e-9 and silicon.area == pytest.approx(drawn.area, rel=1e-12)

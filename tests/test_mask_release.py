@@ -96,7 +96,7 @@ def test_soi_variant_of_an_example_releases_and_passes_the_drc(tmp_path):
     si = shapely.union_all([Polygon(p.exterior, p.holes) for n in ("device", "anchor") for p in L[n].polygons])
     merged_holes = shapely.union_all([Polygon(h) for g in getattr(si, "geoms", [si]) for h in g.interiors])
     etched = shapely.union_all([Polygon(p.exterior, p.holes) for p in L["etch"].polygons])
-    # (a polygon split at 4000 vertices may cut through a hole: it is a hole of the merged silicon)
+    # (judged on the merged silicon's holes: a hole is the same whichever written polygon holds it)
     assert rel.difference(merged_holes).area < 1e-6 and dev_holes.difference(rel).area < 1e-6
     assert rel.difference(etched).area < 1e-6
     spec = d.design_spec()

@@ -141,7 +141,8 @@ def run(source: Path, out: Path | None, quiet: bool, spec: Path | None = None, o
         layers, rules, tagged, lmap, top, process, origin = inputs(source, spec, override)
     except InputError as err:
         return error(err)
-    report = drc.check(layers, rules, drc.bodies_expected(tagged), tagged or None)
+    # a design.json is judged as the writers will write it (a boundary split at 4000 vertices), a GDS as it is
+    report = drc.check(layers, rules, drc.bodies_expected(tagged), tagged or None, written=source.suffix.lower() != ".gds")
     released = []
     if process.etch == "soi":
         from memsyn_cli.layout import release

@@ -360,29 +360,6 @@ def _snap(coords) -> list[tuple[float, float]]:
     return [(round(x, digits), round(y, digits)) for x, y in np.asarray(coords)[:-1]]
 
 
-def split(p: Polygon, max_vertices: int = 4000) -> list[Polygon]:
-    """A polygon cut into pieces of at most max_vertices as GDS boundaries (holes as keyholes):
-    halved across its longer side at a grid line, recursively. The pieces share the cut exactly
-    (same grid coordinate, same intersection points), so a fab's merge joins them again."""
-    from memsyn_cli.layout.drc import outline_vertices
-
-    n = outline_vertices(np.asarray(p.exterior.coords)[:-1], [np.asarray(r.coords)[:-1] for r in p.interiors])
-    if n <= max_vertices:
-        return [p]
-    x0, y0, x1, y1 = p.bounds
-    if x1 - x0 >= y1 - y0:
-        c = round((x0 + x1) / 2, 3)
-        halves = [shapely.clip_by_rect(p, x0 - 1, y0 - 1, c, y1 + 1), shapely.clip_by_rect(p, c, y0 - 1, x1 + 1, y1 + 1)]
-    else:
-        c = round((y0 + y1) / 2, 3)
-        halves = [shapely.clip_by_rect(p, x0 - 1, y0 - 1, x1 + 1, c), shapely.clip_by_rect(p, x0 - 1, c, x1 + 1, y1 + 1)]
-    out = []
-    for h in halves:
-        h = shapely.set_precision(h, GRID_UM)
-        out += [q for g in getattr(h, "geoms", [h]) if isinstance(g, Polygon) and not g.is_empty for q in split(g, max_vertices)]
-    return out
-
-
 TIDY_UM = 1.5e-3  # snapped vertices nearer than this to the line through their neighbours are dropped
 
 
@@ -391,10 +368,12 @@ def written(p, tag: str) -> list[PolygonData]:
     nanometre off a straight run are dropped (the buffers of the clean-up leave clusters of them),
     GEOS's precision reducer snaps the rest and removes what collapses, and a Douglas–Peucker pass
     of 1.5 nm drops the 1-2 nm edges that rounding leaves (a fab's edge-pair DRC takes such an edge,
-    pointing anywhere, for a corner); what remains are original vertices, on the grid."""
+    pointing anywhere, for a corner); what remains are original vertices, on the grid. Each polygon
+    stays whole, however many vertices it has: the GDS and DXF writers alone split a boundary of more
+    than 4000 (memsyn_cli.export.rings.outlines, along chords between its own vertices), and the DRC's
+    `vertices` rule judges the boundaries they write."""
     snapped = shapely.simplify(shapely.set_precision(shapely.simplify(p, GRID_UM / 2), GRID_UM), TIDY_UM)
-    pieces = [q for g in getattr(snapped, "geoms", [snapped]) if isinstance(g, Polygon) and not g.is_empty
-              for q in split(g)]
+    pieces = [g for g in getattr(snapped, "geoms", [snapped]) if isinstance(g, Polygon) and not g.is_empty]
     return [PolygonData(exterior=_snap(q.exterior.coords), holes=[_snap(r.coords) for r in q.interiors], tag=tag)
             for q in (shapely.geometry.polygon.orient(g) for g in pieces)]
 

@@ -4,8 +4,9 @@ Rules (values from the process: `rules_for`):
 - device rules on the mask as the etch leaves it (docs/etch.md): `device-width` (the line at the high
   corner, bias + tolerance), `device-trench` (the trench at the low corner, bias − tolerance);
 - polygon rules on every written polygon: `validity` (closed, simple, no repeated vertex),
-  `vertices` (at most 4000 per GDS boundary, holes counted as keyholes), `grid` (every vertex on
-  the 1 nm database grid);
+  `vertices` (at most 4000 per GDS boundary: of a GDS, each boundary as read; of a layout, each
+  boundary the writers make of it, `check(..., written=True)`), `grid` (every vertex on the 1 nm
+  database grid);
 - on the merged silicon (device ∪ anchor): `width` (min line), `space` (min trench between two
   bodies), `notch` (min trench between two parts of one body), `acute-angle` (a corner under 90°,
   on the silicon or on the trench side), `min-area`, `min-hole`, `aspect-ratio` (every opening the
@@ -482,16 +483,16 @@ def silicon_rules(bodies: list[Polygon], rules: Rules) -> list[Violation]:
 
 
 def _written_vertices(item) -> int:
-    """The largest boundary the GDS/DXF writers make of a polygon with holes (keyholes and splits at
-    4000 vertices: memsyn_cli.export.rings.outlines)."""
-    ext, holes, tag = item
-    if not len(holes):
-        return len(ext)
-    from memsyn_cli.export.rings import outlines
+    """The largest boundary the GDS/DXF writers make of a layout's polygon: its holes keyholed, an
+    outline of more than rings.MAX_POINTS vertices split (memsyn_cli.export.rings.outlines, the one
+    splitter). A polygon the writers cannot take (fewer than 3 vertices, not finite) counts as its
+    keyhole outline."""
+    from memsyn_cli.export import rings
     from memsyn_cli.layout.model import PolygonData
 
+    ext, holes, tag = item
     try:
-        return max(len(o) for o in outlines(PolygonData(ext, list(holes), tag)))
+        return max(len(o) for o in rings.outlines(PolygonData(ext, list(holes), tag), rings.MAX_POINTS))
     except ValueError:
         return outline_vertices(np.asarray(ext), [np.asarray(h) for h in holes])
 
@@ -501,9 +502,9 @@ def _as_ring(r) -> np.ndarray:
     return r if r.ndim == 2 and r.shape[1:] == (2,) else r.reshape(-1, 2)
 
 
-def _layer_rules(items, rules: Rules, name: str):
+def _layer_rules(items, rules: Rules, name: str, written: bool = False):
     """The per-polygon rules of one layer, vectorised over one concatenated vertex array:
-    (violations, the polygons as a shapely array, vertex count)."""
+    (violations, the polygons as a shapely array, vertex count). `written`: see `check`."""
     out: list[Violation] = []
     if not items:
         return out, np.empty(0, dtype=object), 0
@@ -522,10 +523,10 @@ def _layer_rules(items, rules: Rules, name: str):
     where = lambda k: f"{name}/{items[k][2] or k}"  # noqa: E731
     first = np.r_[0, np.cumsum(lens)[:-1]]
     ext_idx = np.r_[0, np.cumsum(nh + 1)[:-1]]  # each polygon's exterior ring
-    # vertices as written: each hole joins by a keyhole (2 more)
+    # one boundary each, a hole joined by a keyhole (2 more); only a polygon over the limit so can be split
     nv = np.bincount(ring_poly, weights=lens, minlength=len(items)) + 2 * nh
     for k in np.nonzero(nv > rules.max_vertices)[0]:
-        n_written = _written_vertices(items[k])
+        n_written = _written_vertices(items[k]) if written else int(nv[k])
         if n_written > rules.max_vertices:
             x, y = coords[first[ext_idx[k]]]
             out.append(Violation("vertices", n_written, rules.max_vertices, float(x), float(y), f"{where(k)}: split it"))
@@ -579,15 +580,18 @@ def _layer_rules(items, rules: Rules, name: str):
 
 
 def check(layers: dict[str, list[tuple[np.ndarray, list[np.ndarray], str]]], rules: Rules,
-          bodies_expected: int | None = 1, links: dict | None = None) -> Report:
+          bodies_expected: int | None = 1, links: dict | None = None, *, written: bool = False) -> Report:
     """DRC of layers {name: [(exterior, holes, tag)]}. `bodies_expected` merged silicon bodies (None:
     not checked); `links` (optional: {tag: polygon} of link bodies and beams) adds the hinge
-    connectivity rule."""
+    connectivity rule. `written`: the layers are a layout (design.json) that memsyn's GDS/DXF writers
+    will write, so the `vertices` rule judges the boundaries they make of each polygon
+    (`_written_vertices`); else (a GDS read back, polygons made by hand) each polygon is one boundary
+    as it stands, a hole counted as its keyhole."""
     out: list[Violation] = []
     polys, nverts, count = [], 0, 0
     for name, items in layers.items():
         count += len(items)
-        v, ps, nv = _layer_rules(items, rules, name)
+        v, ps, nv = _layer_rules(items, rules, name, written)
         nverts += nv
         out += v
         if name in SILICON:
@@ -703,7 +707,8 @@ def tagged_of_layout(layout) -> dict[str, Polygon]:
         if p.tag:
             g = Polygon(p.exterior, p.holes)
             g = g if g.is_valid else shapely.make_valid(g).buffer(0)
-            # a polygon split at 4000 vertices is several pieces of one tag: the body is their union
+            # a body drawn in several pieces (build.written: the polygons of a multipolygon) has several
+            # polygons of one tag: the body is their union
             out[p.tag] = shapely.union(out[p.tag], g) if p.tag in out else g
     return out
 
@@ -819,7 +824,7 @@ def bodies_expected(tags) -> int:
 def check_layout(layout, process, arc_tolerance_um: float) -> Report:
     rules = rules_for(process, arc_tolerance_um)
     tagged = tagged_of_layout(layout)
-    return check(layers_of_layout(layout), rules, bodies_expected(tagged), tagged)
+    return check(layers_of_layout(layout), rules, bodies_expected(tagged), tagged, written=True)
 
 
 def checks(report: Report) -> list:
