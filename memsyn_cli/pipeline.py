@@ -119,11 +119,11 @@ def run(spec: DesignSpec, device=None) -> Design:
             if not valid.passed:  # (invalid polygons, or beyond GDSII's range: no mask to judge)
                 checks.append(check("drc", False, "not run: the layout is not valid (see layout-valid)"))
             else:
-                checks += drc.checks(drc.check_layout(design["layout"], spec.process, spec.layout.arc_tolerance_um))
+                checks += drc.checks(report := drc.check_layout(design["layout"], spec.process, spec.layout.arc_tolerance_um))
                 if spec.process.etch == "soi":  # the HF release on the written polygons: released parts free, anchors kept
                     from memsyn_cli.layout import release
 
-                    checks += release.written_checks(drc.layers_of_layout(design["layout"]), spec.process)
+                    checks += release.written_checks(drc.layers_of_layout(design["layout"]), spec.process, report.silicon)
                 if design.get("actuator") is not None:  # rotor, stators and field: separate nets on the written mask
                     from memsyn_cli.layout import nets
 

@@ -67,6 +67,29 @@ def test_release_judged_on_the_written_polygons():
     assert not weak["anchor-survives"].passed
 
 
+def test_release_judges_the_silicon_the_drc_merged(monkeypatch):
+    """One merge of the silicon for the DRC and the release (issue 21): given the DRC's Report.silicon, the
+    release checks merge only the anchor layer (theirs alone) and reach the same verdicts, details and all,
+    as when they merge the written layers themselves; on the plate that comes free, the one that does not and
+    the anchor that is lost."""
+    from memsyn_cli.layout import drc
+
+    p, hs = release.plate(200.0, SOI, SOI.min_line_um)
+    perforated = p.difference(shapely.union_all(hs))
+    thin = box(0, -300, 200, -300 + 2 * SOI.undercut_um + SOI.anchor_margin_um - 0.5)
+    merge = drc.merge
+    for layers in (_layers(perforated, box(0, -80, 200, 1)), _layers(p, box(0, -80, 200, 1)), _layers(perforated, thin)):
+        report = drc.check(layers, drc.rules_for(SOI, 0.05), None)
+        alone = release.written_checks(layers, SOI)
+        merged: list[int] = []
+        monkeypatch.setattr(drc, "merge", lambda polys: merged.append(len(polys)) or merge(polys))
+        shared = release.written_checks(layers, SOI, report.silicon)
+        monkeypatch.setattr(drc, "merge", merge)
+        assert merged == [1]  # the anchor layer's one polygon: the silicon is the DRC's
+        assert shared == alone
+    assert not alone[1].passed and shared[1].name == "anchor-survives"
+
+
 def test_soi_variant_of_an_example_releases_and_passes_the_drc(tmp_path):
     """The four-bar function generator on SOI (25 µm device layer) with 30 µm links: the links get
     release holes, the ground link an anchor that survives the undercut, and the mask passes the DRC."""

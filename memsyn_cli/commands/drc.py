@@ -147,7 +147,7 @@ def run(source: Path, out: Path | None, quiet: bool, spec: Path | None = None, o
     if process.etch == "soi":
         from memsyn_cli.layout import release
 
-        released = release.written_checks(layers, process)
+        released = release.written_checks(layers, process, report.silicon)  # the DRC's merged silicon
     for v in report.violations:
         typer.echo(f"  {v.line()}")
     for c in released:

@@ -146,6 +146,9 @@ class Report:
     vertices: int
     rules: Rules
     checked: list[str] = field(default_factory=list)  # rules that ran
+    # the merged silicon (device ∪ anchor) the rules judged: the SOI release judges the same bodies
+    # (memsyn_cli.layout.release.written_checks) instead of merging the layers again
+    silicon: tuple[Polygon, ...] = field(default=(), repr=False, compare=False)
 
     @property
     def passed(self) -> bool:
@@ -610,7 +613,7 @@ def check(layers: dict[str, list[tuple[np.ndarray, list[np.ndarray], str]]], rul
     return Report(out, len(bodies), count, nverts, rules,
                   ["validity", "vertices", "grid", "width", "space", "notch", "acute-angle", "min-area", "min-hole",
                    "aspect-ratio", "connectivity", *(r for r, _, _ in DEVICE_RULES if rules.etched),
-                   *(["anchor-clear-of-beams"] if links else [])])
+                   *(["anchor-clear-of-beams"] if links else [])], tuple(bodies))
 
 
 def flank(beam: Polygon, silicon) -> Polygon:

@@ -161,20 +161,22 @@ def _window(si, stuck_oxide, anchors, u: float, m: float) -> str:
             f"(they keep it up to {max(keep, 0.0):.2f} µm): more release holes, or larger anchors")
 
 
-def written_checks(layers: dict, process) -> list[Check]:
+def written_checks(layers: dict, process, silicon=None) -> list[Check]:
     """The release checks on the polygons as written (`layers` as memsyn_cli.layout.drc.check takes
     them: {name: [(exterior, holes, tag)]}, from the layout or read back from a GDS): the silicon
     (device ∪ anchor, merged, release holes included) eroded by the undercut u is the oxide left
     under it. That oxide must lie under the anchors (oxide beyond them holds released silicon to the
     handle wafer, even where it runs on from an anchor's oxide), and every anchor must keep oxide `anchor_margin_um` across (the
-    silicon eroded by u + margin/2 still reaches into it)."""
+    silicon eroded by u + margin/2 still reaches into it). `silicon`: those layers' merged bodies when
+    the DRC has merged them already (its Report.silicon: one merge for both), else merged here."""
     from memsyn_cli.layout.drc import SILICON, merge
 
     def polys(names):
         return [Polygon(e, h) for n in names for e, h, _ in layers.get(n, []) if len(e) >= 3]
 
     u, m = process.undercut_um, process.anchor_margin_um
-    si = shapely.union_all(merge([shapely.make_valid(p) for p in polys(SILICON)]))
+    bodies = merge([shapely.make_valid(p) for p in polys(SILICON)]) if silicon is None else list(silicon)
+    si = shapely.union_all(bodies)
     anchors = merge([shapely.make_valid(p) for p in polys(["anchor"])])
     held = shapely.union_all(anchors) if anchors else Polygon()
     oxide = shapely.buffer(si, -u * (1 - 1e-6), quad_segs=8)
