@@ -337,18 +337,31 @@ def run_pool(tasks: list[Task], jobs: int, inherited: tuple[int, ...] = ()) -> I
                 p.join(2)
 
 
+def dask_setup(worker) -> None:
+    """Dask's preload hook (distributed.preloading), run in each worker process of the LocalCluster that
+    `run_dask` starts, before the worker takes a task: it ends with the run that spawned it, by kill -9
+    too, as the pool's workers do (`_die_with`: the kernel's PR_SET_PDEATHSIG, and a thread that sees the
+    parent change). Dask's own guard (a thread that exits when a pipe from the parent closes) cannot run
+    in a worker that is stopped or holds the GIL in a long C call; the kernel's signal reaches it. The
+    parent is the process that spawned this one (the run; with Dask's `forkserver` method, the fork
+    server, which ends with the run)."""
+    _die_with(os.getppid())
+
+
 def run_dask(tasks: list[Task], scheduler: str, jobs: int) -> Iterator[Result]:
-    """The same tasks on a Dask distributed cluster (`local` starts one here). Workers return
-    Results with the files' bytes; this process writes them."""
+    """The same tasks on a Dask distributed cluster (`local` starts one here, its workers ending with this
+    process: `dask_setup`). Workers return Results with the files' bytes; this process writes them."""
     try:
+        import dask
         from distributed import Client, LocalCluster, as_completed
     except ImportError:
         raise InputError("--scheduler needs Dask: pip install 'memsyn[cluster]'") from None
     cluster = None
     try:
         if scheduler == "local":
+            preload = [*dask.config.get("distributed.worker.preload", []), __name__]  # the user's, then ours
             cluster = LocalCluster(n_workers=max(1, jobs), threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
+                                   dashboard_address=None, preload=preload)
             client = Client(cluster)
         else:
             client = Client(scheduler)  # waits Dask's distributed.comm.timeouts.connect (30 s unless configured)

@@ -146,6 +146,44 @@ def test_workers_die_with_a_killed_batch_and_leave_no_lock(tmp_path, spec):
         pass
 
 
+@pytest.mark.skipif(not sys.platform.startswith("linux"), reason="reads /proc; PR_SET_PDEATHSIG is Linux's")
+def test_dask_workers_die_with_a_killed_batch(tmp_path, spec):
+    """kill -9 of a `--scheduler local` batch while its Dask worker is busy (it stops itself at render: there
+    Dask's own guard, a thread watching a pipe from the parent, cannot run): the worker, and every other
+    process the run started (multiprocessing's resource tracker), end within seconds, and OUT's lock is free.
+    One worker (`--jobs 1`): each worker of the cluster starts with the same guard (batch.dask_setup), and two
+    would double the ~10 s of cold imports the test waits for on two cores."""
+    pytest.importorskip("distributed")
+    import psutil
+
+    out = tmp_path / "out"
+    env = {**os.environ, "MEMSYN_TEST_SIGNAL": "render:STOP"}
+    batch = subprocess.Popen([sys.executable, "-m", "memsyn_cli", "synth", spec, "-o", out, "--formats", "json",
+                              "--jobs", "1", "--scheduler", "local"], env=env, stdout=subprocess.DEVNULL,
+                             stderr=subprocess.DEVNULL)
+    procs: list = []
+    stopped = lambda: [p for p in procs if _status(p) == psutil.STATUS_STOPPED]  # noqa: E731
+    try:
+        deadline = time.monotonic() + 90
+        while time.monotonic() < deadline and batch.poll() is None and not stopped():
+            time.sleep(0.2)
+            with contextlib.suppress(psutil.Error):
+                procs = psutil.Process(batch.pid).children(recursive=True)
+        assert len(stopped()) == 1, "the Dask worker never got busy"
+        batch.kill()
+        batch.wait(10)
+        gone, alive = psutil.wait_procs(procs, timeout=10)
+        assert not alive, f"{[(p.pid, _status(p)) for p in alive]} outlived the killed batch"
+    finally:  # whatever happened: no process of this test left behind
+        for p in [*procs, *psutil.Process().children(recursive=True)]:
+            with contextlib.suppress(psutil.Error):
+                p.kill()
+    from memsyn_cli.export import files
+
+    with files.locked(out):
+        pass
+
+
 def _status(p) -> str:
     import psutil
 
