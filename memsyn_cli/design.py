@@ -207,7 +207,10 @@ MAX_DESIGN_BYTES = 256 * 2**20  # a 100k-polygon layout is some tens of MB
 
 def load(path) -> Design:
     """Read a design.json; anything that is not a valid one is an InputError with its JSON line
-    (JSON is YAML, so the spec loader's line map serves)."""
+    (JSON is YAML, so the spec loader's line map serves). A layout past memsyn's limits
+    (memsyn_cli.limits: polygons, vertices, one ring's vertices) is refused before the model is
+    validated, counted on the text's brackets (memsyn_cli.json_shape: 0.3 s for a 55 MB file whose
+    validation took 6 s)."""
     import json
     from pathlib import Path
 
@@ -222,7 +225,10 @@ def load(path) -> Design:
                              "", str(path))
         if path.stat().st_size > MAX_DESIGN_BYTES:
             raise InputError(f"larger than {MAX_DESIGN_BYTES // 2**20} MB, so not a design.json memsyn wrote", "", str(path))
-        text = path.read_text(encoding="utf-8")
+        raw = path.read_bytes()
+        text = raw.decode("utf-8")
+        if (why := _layout_too_large(raw)):
+            raise InputError(why, "layout", str(path))
         if _CONSTANT.search(text):  # NaN/Infinity, which JSON has not: refused, naming the field (json.loads finds it)
             json.loads(text, parse_constant=_refuse_constant)
         return Design.model_validate_json(text, strict=True)  # the one parse; "1" and true are not layer numbers
@@ -247,6 +253,18 @@ def load(path) -> Design:
             field, msg = msg.split(": ", 1)
         raise InputError(f"not a valid memsyn design.json: {msg}", field or "design", str(path),
                          _line_of_field(text, field) or 1) from None
+
+
+def _layout_too_large(raw: bytes) -> str | None:
+    """Why the layout of a design.json's bytes is past memsyn's limits, or None: only a text whose brackets
+    could hold that many polygons or vertices is counted (memsyn_cli.json_shape)."""
+    from memsyn_cli import json_shape
+    from memsyn_cli.limits import MAX_POLYGON_VERTICES, MAX_POLYGONS, size_error
+
+    if not json_shape.could_exceed(raw, MAX_POLYGONS, MAX_POLYGON_VERTICES):
+        return None
+    size = json_shape.layout_size(raw)
+    return size_error(*size, "not read") if size is not None else None
 
 
 def _syntax(error: str, path: str):

@@ -22,3 +22,12 @@ MAX_POLYGON_VERTICES = 100_000  # one ring as read; the mask writer splits it in
 # parser before PyYAML composes it (about 0.2 ms a value): a spec is a few hundred; spec.sweep.MAX_VARIANTS
 # (1000) bounds a sweep's variants
 MAX_SPEC_VALUES = 20_000
+
+
+def size_error(polygons: int, vertices: int, biggest: int, verdict: str = "not checked") -> str | None:
+    """Why a layout this large is refused (README *Limits*; `verdict`: what is not done with it), or None."""
+    for what, n, cap in (("polygons", polygons, MAX_POLYGONS), ("vertices", vertices, MAX_TOTAL_VERTICES),
+                         ("vertices in one polygon", biggest, MAX_POLYGON_VERTICES)):
+        if n > cap:
+            return f"{n} {what}, more than memsyn judges ({cap}; README, Limits): {verdict}"
+    return None

@@ -325,8 +325,21 @@ def _huge_polygon(layers):
                                    "holes": [], "tag": ""}]
 
 
+def _many_vertices(layers):
+    """12 rings of 90,000 vertices (each under the one-ring limit, 1.08 M in all)."""
+    import numpy as np
+
+    th = np.linspace(0, 2 * np.pi, 90_000, endpoint=False)
+    layers["etch"]["polygons"] = [{"exterior": np.round(np.c_[(1e4 + 10 * k) * np.cos(th), (1e4 + 10 * k) * np.sin(th)],
+                                                        3).tolist(), "holes": [], "tag": ""} for k in range(12)]
+
+
+PAST_THE_LIMITS = [(_many_rectangles, " polygons, more than"), (_huge_polygon, " 150000 vertices in one polygon, more than"),
+                   (_many_vertices, " vertices, more than")]
+
+
 @pytest.mark.parametrize("command", ["drc", "export"])
-@pytest.mark.parametrize("edit, what", [(_many_rectangles, " polygons, more than"), (_huge_polygon, " 150000 vertices in one polygon, more than")])
+@pytest.mark.parametrize("edit, what", PAST_THE_LIMITS[:2])
 def test_a_layout_past_the_limits_is_refused(cli, design_json, tmp_path, command, edit, what):
     from memsyn_cli import limits
 
@@ -334,8 +347,57 @@ def test_a_layout_past_the_limits_is_refused(cli, design_json, tmp_path, command
     path = _edited(design_json, tmp_path / "big", edit)
     t0 = time.monotonic()
     code, out, err = cli(command, path, *(["--gds"] if command == "export" else []))
-    assert code == 2 and what in err and "more than memsyn judges" in err, (code, out, err[-500:])
+    assert code == 2 and what in err and "more than memsyn judges" in err and err.count("\n") == 1, (code, out, err[-500:])
+    assert err.startswith(f"error: {path}: layout: "), err
     assert time.monotonic() - t0 < 20 and not (path.parent / "mask.gds").exists()
+
+
+@pytest.mark.parametrize("edit, what", PAST_THE_LIMITS)
+def test_a_design_json_past_the_limits_is_refused_before_its_validation(design_json, tmp_path, monkeypatch, edit, what):
+    """Refusing a huge design.json cost its model validation (4–6 s for these files): now the layout is
+    counted on the JSON text's brackets first (memsyn_cli.json_shape) and refused in well under a second
+    of this process's own time, the model never validated."""
+    from memsyn_cli import design as design_module
+    from memsyn_cli.errors import InputError
+    from memsyn_cli.limits import MAX_TOTAL_VERTICES
+
+    assert 12 * 90_000 > MAX_TOTAL_VERTICES
+    path = _edited(design_json, tmp_path / "big", edit)
+
+    def validated(*args, **kwargs):
+        raise AssertionError("the model was validated")
+
+    monkeypatch.setattr(design_module.Design, "model_validate_json", validated)
+    t0 = time.process_time()  # this process's own time: not start-up, not the load of other processes
+    with pytest.raises(InputError) as refused:
+        design_module.load(path)
+    assert time.process_time() - t0 < 1.0
+    assert what.strip() in refused.value.message and refused.value.field == "layout" and refused.value.file == str(path)
+
+
+def test_the_bracket_count_is_the_layouts_size(design_json, tmp_path):
+    """The counts on the text (memsyn_cli.json_shape) equal the loaded layout's (drc.layers_size), on a
+    design.json made awkward: brackets, escaped quotes and the word layout in strings, a `layout` key in
+    the spec below the top level, keys in another order; an escaped top-level key is counted by parsing."""
+    from memsyn_cli import json_shape
+    from memsyn_cli.design import load
+    from memsyn_cli.layout import drc
+
+    data = json.loads(design_json.read_text())
+    polys = data["layout"]["layers"]["device"]["polygons"]
+    polys[0]["tag"] = 'link:[{"layout": [[1, 2]]}\\'
+    polys[1]["tag"] = "layout"
+    polys[2] = {"tag": polys[2]["tag"], "holes": polys[2]["holes"], "exterior": polys[2]["exterior"]}
+    data["name"] = 'a "quoted" [name]'
+    data = {"layout": data.pop("layout"), **data}  # the layout first, the spec's own `layout` after it
+    path = tmp_path / "design.json"
+    path.write_text(json.dumps(data, indent=2))
+    expected = drc.layers_size(drc.layers_of_layout(load(path).layout))
+    raw = path.read_bytes()
+    assert json_shape.layout_size(raw) == expected == json_shape._parsed(raw)
+    escaped = raw.replace(b'\n  "layout": {', b'\n  "\\u006cayout": {', 1)
+    assert escaped != raw and json_shape.layout_size(escaped) == expected
+    assert json_shape.layout_size(raw.replace(b'"layout": {', b'"layout": null, "x": {', 1)) is None
 
 
 # ---------------------------------------------------------------- 7, the small ones

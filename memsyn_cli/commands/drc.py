@@ -99,9 +99,7 @@ def inputs(source: Path, spec_path: Path | None = None, override: dict | None = 
             raise InputError("the design has no layout (its checks failed before the mask was drawn)", "layout", str(source))
         spec = design.design_spec(str(source))
         fields, lmap, tol, origin = spec.process.model_dump(), _lmap(spec), spec.layout.arc_tolerance_um, str(source)
-        layers, top = drc.layers_of_layout(design.layout), design.name
-        if (why := drc.size_error(*drc.layers_size(layers))):  # before any geometry is built
-            raise InputError(why, "layout", str(source))
+        layers, top = drc.layers_of_layout(design.layout), design.name  # (within the limits: design.load)
         tagged = drc.tagged_of_layout(design.layout)
     if override:
         if "min_trench_um" in override:

@@ -46,16 +46,13 @@ def export_design(path: Path, dxf: bool, gds: bool, png: bool, dxf_version: str,
 
 
 def _unfit(layout, masks: set) -> tuple[str, int] | None:
-    """Why a saved layout cannot be exported, with the exit code: beyond memsyn's size limits or, for
-    a GDS, its coordinate range (bad input, 2); or, when a mask is asked for, polygons that fail
-    synth's own `layout-valid` check (a hand-edited design.json: gdstk would write a
-    self-intersecting polygon silently; a failed check, 1)."""
+    """Why a saved layout cannot be exported, with the exit code: for a GDS, beyond its coordinate range
+    (bad input, 2); or, when a mask is asked for, polygons that fail synth's own `layout-valid` check (a
+    hand-edited design.json: gdstk would write a self-intersecting polygon silently; a failed check, 1).
+    (A layout past memsyn's size limits is refused as it is read: design.load.)"""
     from memsyn_cli.export.files import gds_range_error
-    from memsyn_cli.layout import drc
     from memsyn_cli.layout.build import validity
 
-    if (why := drc.size_error(*drc.layers_size(drc.layers_of_layout(layout)))):
-        return f"layout: {why}", 2
     if "gds" in masks and (err := gds_range_error(layout)):
         return str(err), 2
     if masks and not (valid := validity(layout)).passed:

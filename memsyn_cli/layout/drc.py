@@ -35,6 +35,7 @@ import shapely
 from shapely.geometry import Polygon
 
 from memsyn_cli.errors import InputError
+from memsyn_cli.limits import size_error
 
 MAX_VERTICES = 4000  # per GDS boundary: readers that take the record length as signed break above 4095
 GRID_UM = 1e-3
@@ -779,17 +780,6 @@ def gds_expansion(lib) -> tuple[int, int, int]:
 
     totals = [size(c) for c in lib.top_level() if hasattr(c, "references")]
     return sum(t[0] for t in totals), sum(t[1] for t in totals), max((t[2] for t in totals), default=0)
-
-
-def size_error(polygons: int, vertices: int, biggest: int) -> str | None:
-    """Why a layout this large is refused (memsyn_cli.limits, README *Limits*), or None."""
-    from memsyn_cli.limits import MAX_POLYGON_VERTICES, MAX_POLYGONS, MAX_TOTAL_VERTICES
-
-    for what, n, cap in (("polygons", polygons, MAX_POLYGONS), ("vertices", vertices, MAX_TOTAL_VERTICES),
-                         ("vertices in one polygon", biggest, MAX_POLYGON_VERTICES)):
-        if n > cap:
-            return f"{n} {what}, more than memsyn judges ({cap}; README, Limits): not checked"
-    return None
 
 
 def layers_size(layers: dict) -> tuple[int, int, int]:
