@@ -99,9 +99,7 @@ def inputs(source: Path, spec_path: Path | None = None, override: dict | None = 
             raise InputError("the design has no layout (its checks failed before the mask was drawn)", "layout", str(source))
         spec = design.design_spec(str(source))
         fields, lmap, tol, origin = spec.process.model_dump(), _lmap(spec), spec.layout.arc_tolerance_um, str(source)
-        layers, top = drc.layers_of_layout(design.layout), design.name
-        if (why := drc.size_error(*drc.layers_size(layers))):  # before any geometry is built
-            raise InputError(why, "layout", str(source))
+        layers, top = drc.layers_of_layout(design.layout), design.name  # (within the limits: design.load)
         tagged = drc.tagged_of_layout(design.layout)
     if override:
         if "min_trench_um" in override:
@@ -141,12 +139,13 @@ def run(source: Path, out: Path | None, quiet: bool, spec: Path | None = None, o
         layers, rules, tagged, lmap, top, process, origin = inputs(source, spec, override)
     except InputError as err:
         return error(err)
-    report = drc.check(layers, rules, drc.bodies_expected(tagged), tagged or None)
+    # a design.json is judged as the writers will write it (a boundary split at 4000 vertices), a GDS as it is
+    report = drc.check(layers, rules, drc.bodies_expected(tagged), tagged or None, written=source.suffix.lower() != ".gds")
     released = []
     if process.etch == "soi":
         from memsyn_cli.layout import release
 
-        released = release.written_checks(layers, process)
+        released = release.written_checks(layers, process, report.silicon)  # the DRC's merged silicon
     for v in report.violations:
         typer.echo(f"  {v.line()}")
     for c in released:
