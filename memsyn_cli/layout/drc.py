@@ -191,6 +191,29 @@ def merge(polygons) -> list[Polygon]:
     return parts
 
 
+def on_grid(bodies, grid_um: float = GRID_UM) -> list[Polygon]:
+    """The merged bodies as a fab's DRC holds them: every vertex on the database grid. The polygons as written are
+    on it already; the merge adds a vertex wherever two of them cross, which an engine in integer units (KLayout)
+    rounds to the nearest grid point. Where the crossing is shallow (a beam's edge leaving a root fillet it is
+    tangent to) it lies a nanometre from a written vertex, and the 1-2 nm edge between them points the way the
+    rounding took it, not along the outline (function_log10's leaf roots: 2 × 1 nm, 9° off). The edge-pair checks
+    take that edge at its word (with the fillet's arc 81° on: 9.08 µm across a fillet 14.07 µm wide, a notch), so
+    memsyn must too.
+
+    >>> b = on_grid([Polygon([(0, 0), (1.0004, 0), (1.0004, 2.0006), (0, 2)])])[0]
+    >>> [tuple(round(v, 3) for v in xy) for xy in b.exterior.coords[:-1]]
+    [(0.0, 0.0), (1.0, 0.0), (1.0, 2.001), (0.0, 2.0)]
+    """
+    arr = np.asarray(list(bodies), dtype=object)
+    if not len(arr):
+        return []
+    c = shapely.get_coordinates(arr) / grid_um
+    if np.abs(c - np.round(c)).max() <= 1e-6:  # no crossing made a vertex: nothing to round
+        return list(arr)
+    snapped = shapely.remove_repeated_points(shapely.set_precision(arr, grid_um, mode="pointwise"), 0.0)
+    return [g for g in snapped if isinstance(g, Polygon) and not g.is_empty]
+
+
 @dataclass(frozen=True)
 class Edges:
     """Every edge of the merged bodies with the silicon on its left (exteriors counter-clockwise,
@@ -593,7 +616,7 @@ def check(layers: dict[str, list[tuple[np.ndarray, list[np.ndarray], str]]], rul
         if name in SILICON:
             polys.append(ps)
     bodies = merge(np.concatenate(polys) if polys else np.empty(0, dtype=object))
-    out += silicon_rules(bodies, rules)
+    out += silicon_rules(on_grid(bodies, rules.grid_um), rules)  # the merge's crossings on the grid, as a fab's DRC has them
     out += device_rules(bodies, rules)
     if bodies_expected is not None and len(bodies) != bodies_expected:
         for p in bodies[1:] if bodies_expected == 1 else bodies:
