@@ -3,8 +3,8 @@ each on its own (the link's body, the beam reaching into its pad) can cross a fr
 outline; a DRC engine in integer units (KLayout) rounds that crossing to its grid, and the 1-2 nm edge it makes
 points 10-30° off the outline, so its notch check pairs it with the fillet's own arc across less than the minimum
 trench: function_log10's leaf hinges read 9.08 µm across a fillet 14.07 µm wide, with no slot in the silicon.
-memsyn's DRC must see what the fab's sees (`drc.on_grid`). The slot the crops suggested, a real one beside a
-rounded relief, is a notch to both."""
+memsyn's DRC must see what the fab's sees (`drc.on_grid`), and the mask writer must not make it
+(`build.written_parts`). The slot the crops suggested, a real one beside a rounded relief, is a notch to both."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ import pytest
 import shapely
 from shapely.geometry import Point, Polygon, box
 
-from memsyn_cli.layout import drc
+from memsyn_cli.layout import build, drc, etch
 
 # function_log10's mask rules (RIE, 50 µm: 9.4 µm trench on the mask, 3 µm line)
 MASK = drc.Rules(min_line_um=3.0, min_trench_um=9.4, grace_um=0.011, depth_um=50.0, max_aspect=5.0,
@@ -59,7 +59,7 @@ def root(v_nm) -> tuple[Polygon, Polygon]:
     """A link's body with a beam's root fillet (FILLET_UM, chords of 3°, tangent to the beam's edge at T = (0, 0)
     and to the pad face 90° on), and the beam as a second polygon overlapping it: it shares the edge up to T, then
     runs to `v_nm` and on into the pad 2 nm off the edge's line, as a piece cut from the whole leaves the outline
-    (etch.compensate_layout). On the 1 nm grid."""
+    (etch.compensate_layout before build.written_parts). On the 1 nm grid."""
     r = FILLET_UM * 1e3
     th = np.radians(np.arange(0.0, 91.0, 3.0))
     arc = np.round(r * N - r * np.cos(th)[:, None] * N + r * np.sin(th)[:, None] * U)
@@ -104,6 +104,44 @@ def test_the_same_beam_leaving_inside_the_fillet_passes(tmp_path):
     polys = root(IN)
     assert memsyn_notches(polys) == []
     assert klayout_notches(polys, tmp_path) in ([], None)
+
+
+def _made_by_merge(polys) -> tuple[int, int | None]:
+    """Vertices of the merged polygons that no polygon has: (memsyn's union, KLayout's merge or None)."""
+    written = {(round(x * 1e3), round(y * 1e3)) for p in polys for x, y in p.exterior.coords}
+    ours = {(round(x * 1e3), round(y * 1e3)) for x, y in shapely.get_coordinates(shapely.union_all(polys))}
+    try:
+        import klayout.db as kdb
+    except ImportError:
+        return len(ours - written), None
+    reg = kdb.Region()
+    for p in polys:
+        reg.insert(kdb.Polygon([kdb.Point(round(x * 1e3), round(y * 1e3)) for x, y in p.exterior.coords[:-1]]))
+    theirs = {(q.x, q.y) for p in reg.merged(True, 0).each() for q in p.each_point_hull()}
+    return len(ours - written), len(theirs - written)
+
+
+def test_written_as_parts_of_one_whole_the_merge_makes_no_vertex(tmp_path):
+    """build.written_parts (as etch.compensate_layout calls it): the two polygons cut from their union, grown by
+    the bias, written once, so that their merge, memsyn's or KLayout's, is that union as written and nothing else:
+    no vertex of its own (the root turned through 90° in 2.5° steps, with no bias and with 0.4 µm), no notch.
+    With each piece's vertices rounded to the nearest grid point instead: 39 vertices of memsyn's union, and 57
+    of the 74 unions not the whole as written."""
+    made = []
+    for angle in np.arange(0.0, 90.1, 2.5):
+        for bias in (0.0, 0.4):
+            body, beam = (shapely.set_precision(shapely.affinity.rotate(g, angle, origin=(0, 0)), drc.GRID_UM)
+                          for g in root(OUT))
+            region = etch._grown(shapely.union_all([body, beam]), bias)
+            recs = build.written_parts(region, [(etch._grown(g, bias + etch.HAIR_UM), t)
+                                                for g, t in ((body, "link:a"), (beam, "beam:A"))])
+            polys = [Polygon(r.exterior, r.holes) for r in recs]
+            assert [r.tag for r in recs] == ["link:a", "beam:A"] and all(p.is_valid for p in polys)
+            assert shapely.union_all(polys).symmetric_difference(build.tidy(region)).area < 1e-9
+            made += [(angle, bias, n) for n in _made_by_merge(polys) if n]
+            if angle == 0 and bias == 0:
+                assert memsyn_notches(polys) == [] and klayout_notches(polys, tmp_path) in ([], None)
+    assert made == []
 
 
 def slot_beside_relief(width: float, relief_um: float = 7.5) -> Polygon:

@@ -378,17 +378,76 @@ def split(p: Polygon, max_vertices: int = 4000) -> list[Polygon]:
 TIDY_UM = 1.5e-3  # snapped vertices nearer than this to the line through their neighbours are dropped
 
 
-def written(p, tag: str) -> list[PolygonData]:
-    """A polygon on the 1 nm grid, kept valid and free of micro-jogs: vertices a fraction of a
+def tidy(p):
+    """A geometry on the 1 nm grid, kept valid and free of micro-jogs: vertices a fraction of a
     nanometre off a straight run are dropped (the buffers of the clean-up leave clusters of them),
     GEOS's precision reducer snaps the rest and removes what collapses, and a Douglas–Peucker pass
     of 1.5 nm drops the 1-2 nm edges that rounding leaves (a fab's edge-pair DRC takes such an edge,
     pointing anywhere, for a corner); what remains are original vertices, on the grid."""
-    snapped = shapely.simplify(shapely.set_precision(shapely.simplify(p, GRID_UM / 2), GRID_UM), TIDY_UM)
-    pieces = [q for g in getattr(snapped, "geoms", [snapped]) if isinstance(g, Polygon) and not g.is_empty
-              for q in split(g)]
+    return shapely.simplify(shapely.set_precision(shapely.simplify(p, GRID_UM / 2), GRID_UM), TIDY_UM)
+
+
+def _records(geom, tag: str) -> list[PolygonData]:
+    pieces = [q for g in getattr(geom, "geoms", [geom]) if isinstance(g, Polygon) and not g.is_empty for q in split(g)]
     return [PolygonData(exterior=_snap(q.exterior.coords), holes=[_snap(r.coords) for r in q.interiors], tag=tag)
             for q in (shapely.geometry.polygon.orient(g) for g in pieces)]
+
+
+def written(p, tag: str) -> list[PolygonData]:
+    """A polygon as the mask holds it: `tidy`, split into GDS boundaries of at most 4000 vertices."""
+    return _records(tidy(p), tag)
+
+
+def written_parts(region, parts) -> list[PolygonData]:
+    """The tagged parts of one silicon region written so that a fab's merge of them is the region as written
+    (`tidy`) and makes no vertex of its own. `parts`: (geometry, tag), each reaching a hair (a few nm) beyond the
+    region's outline where it makes that outline. The region is written once; each part is the region cut by its
+    geometry, so along the outline every part holds the region's own vertices, and every vertex a part adds (where
+    its cut leaves the outline, and inside) is put on the nearest grid point strictly inside the region
+    (`_inside`). Parts written each on its own crossed a nanometre off the outline where one left it at a shallow
+    angle (a beam's edge leaving the root fillet it is tangent to), and a fab's merge rounds such a crossing to its
+    grid: a 1-2 nm edge pointing several degrees off the outline, which the edge-pair checks read as a notch across
+    the fillet (function_log10's leaf roots: 9° off, 9.08 µm across a fillet 14.07 µm wide; drc.on_grid)."""
+    whole = shapely.make_valid(tidy(region))
+    if whole.is_empty:
+        return []
+    shapely.prepare(whole)
+    own = {tuple(v) for v in np.round(shapely.get_coordinates(whole) / GRID_UM).astype(np.int64).tolist()}
+    return [r for g, tag in parts for r in _records(_inside(shapely.make_valid(whole.intersection(g)), whole, own), tag)]
+
+
+_NEAR = np.array([(i, j) for i in (-1, 0, 1) for j in (-1, 0, 1)], float)  # a vertex's grid neighbourhood
+
+
+def _inside(part, whole, own: set):
+    """`part` (cut from `whole`, which is on the grid) with every vertex on the grid: `whole`'s own vertices kept,
+    every other one (where the cut crosses the outline, or inside) put on the nearest of the nine grid points about
+    it that lies strictly inside `whole` (the nearest if none does), so that no part reaches past the outline by the
+    fraction of a nanometre a rounding would take it. (GEOS's overlay may itself round a crossing to the grid of
+    its inputs, to either side of the outline: on the grid is not enough.) `own`: `whole`'s vertices in grid units."""
+
+    def ring(coords):
+        c = np.asarray(coords, float)[:-1] / GRID_UM
+        k = np.round(c)
+        other = np.nonzero([tuple(v) not in own for v in k.astype(np.int64).tolist()])[0]
+        if len(other):
+            cand = k[other, None, :] + _NEAR[None]  # (vertex, 9, 2)
+            order = np.argsort(np.hypot(*(cand - c[other, None, :]).transpose(2, 0, 1)), axis=1)
+            cand = np.take_along_axis(cand, order[:, :, None], axis=1)
+            ok = shapely.contains_properly(whole, shapely.points(cand.reshape(-1, 2) * GRID_UM)).reshape(len(other), 9)
+            k[other] = cand[np.arange(len(other)), np.where(ok.any(axis=1), ok.argmax(axis=1), 0)]
+        return np.round(k * GRID_UM, 3)
+
+    out = []
+    for g in getattr(part, "geoms", [part]):
+        if not isinstance(g, Polygon) or g.is_empty:
+            continue
+        try:
+            q = shapely.remove_repeated_points(Polygon(ring(g.exterior.coords), [ring(r.coords) for r in g.interiors]))
+        except (ValueError, shapely.errors.GEOSException):  # a sliver the grid collapses: nothing to write
+            continue
+        out += [q] if q.is_valid else [h for h in shapely.get_parts(shapely.make_valid(q)) if isinstance(h, Polygon)]
+    return shapely.MultiPolygon([q for q in out if not q.is_empty and q.area > 0]) if out else Polygon()
 
 
 _polys = written  # the name other modules import (actuator drawing, tests)

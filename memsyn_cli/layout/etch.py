@@ -161,26 +161,28 @@ COMPENSATED = ("device",)  # the silicon drawn wider by the bias (release holes 
 # what the fab holds, inside the device: it keeps its clearance from the beams as designed
 
 
-def compensate_layout(layout, process, written):
+HAIR_UM = 5e-3  # each piece reaches this much past the whole it is cut from: past the tidy's 1.5 nm and a rounding
+
+
+def compensate_layout(layout, process, written_parts):
     """The layout's silicon as the mask draws it: every edge out by the process's edge bias (`compensate`,
     polygon by polygon: a union of edges moved out is the union moved out, so the tags stay), release holes
     narrowed alike. One bias for every edge: the etch band gives each edge a trench of the band's width to face
-    (ProcessSpec.edge_bias_um). `written(geom, tag)`: the polygons of a geometry on the grid
-    (memsyn_cli.layout.build.written)."""
+    (ProcessSpec.edge_bias_um). `written_parts(whole, [(geom, tag)])`: the tagged pieces of a geometry on the
+    grid, their merge the whole's own outline (memsyn_cli.layout.build.written_parts); with no bias the pieces
+    are rewritten so too."""
     b = process.edge_bias_um
-    if b == 0:
-        return layout
     layers = dict(layout.layers)
     for name in (*COMPENSATED, "release"):
         if name not in layers:
             continue
         sign = -1.0 if name == "release" else 1.0
         polys = [Polygon(p.exterior, p.holes) for p in layers[name].polygons]
-        whole = _grown(shapely.union_all(polys), sign * b)
-        # each piece grown a hair more and clipped to the grown whole: the outline every piece shows is the whole's
+        # each piece grown a hair more and cut from the grown whole: the outline every piece shows is the whole's
         # own (same vertices in every piece), so a fab's merge on its grid leaves no nanometre jogs where two
-        # pieces ran along one edge (a beam and its root stub), and the union of the pieces is the grown whole
-        out = [q for p, g in zip(layers[name].polygons, polys)
-               for q in written(shapely.make_valid(whole.intersection(_grown(g, sign * b + 2e-3))), p.tag)]
+        # pieces ran along one edge (a beam and its root stub) or one left it (a beam its root fillet), and the
+        # union of the pieces is the grown whole
+        parts = [(_grown(g, sign * b + HAIR_UM), p.tag) for p, g in zip(layers[name].polygons, polys)]
+        out = written_parts(_grown(shapely.union_all(polys), sign * b), parts)
         layers[name] = layers[name].model_copy(update={"polygons": out})
     return layout.model_copy(update={"layers": layers})

@@ -55,9 +55,9 @@ def complete(layout: Layout, spec, name: str) -> Layout:
     lspec, process, die = spec.layout, spec.process, spec.layout.die
     trench, tol = process.mask_trench_um, lspec.arc_tolerance_um  # the band is drawn on the mask
     wanted = set(lspec.layers)
-    from memsyn_cli.layout.build import written
+    from memsyn_cli.layout.build import written_parts
 
-    layout = etching.compensate_layout(layout, process, written)  # the mask: every edge out by the etch bias
+    layout = etching.compensate_layout(layout, process, written_parts)  # the mask: every edge out by the etch bias
     si = etching.silicon(layout)
     if si.is_empty:
         return layout
