@@ -11,7 +11,7 @@ class Check(BaseModel):
     name: str
     passed: bool
     detail: str = ""
-    location: str | None = None  # a joint, link or layer name, when the check is about one
+    location: str | None = None  # a joint, link or layer name, or a place on the mask "(x, y) µm", if about one
 
 
 def check(name: str, passed: bool, detail: str = "", location: str | None = None) -> Check:

@@ -27,6 +27,9 @@ def _failed(run, spec, material, rounds, angles, n: int, remedies=None) -> Outco
                 f"{limit(prb, best, material)}; what could change it: {advice(spec, best)}")
     elif not extra[0].passed:
         text = f"scale cannot help: link-crossing fails at any scale ({run.stopped})"
+    elif best.mask is not None and best.mask.failed:  # it fits; the mask written for it does not pass
+        text = (f"drawn at scale {s:g}, the mask written for it fails {', '.join(best.failed())}: "
+                f"{best.mask.failed[0].detail.split('; ')[0]} ({run.stopped})")
     elif "design.max_die_um" in run.stopped:
         text = (f"the die ceiling limits it: {run.stopped}; a larger design.max_die_um, or a smaller frame "
                 "(mechanism), would let it be drawn")

@@ -39,10 +39,14 @@ def collinearity_deg(prb: PrbLinkage) -> tuple[float, str]:
 def limit(prb: PrbLinkage, j, material) -> str:
     """What limits a validated candidate that misses its budget, in words: strain, a closing gap
     (translational compliance), a dead point, or the hinges' compliance at large; with the joint that the
-    joint forces pull apart most (how far, its hinge's radius) and the linkage's worst transmission."""
+    joint forces pull apart most (how far, its hinge's radius) and the linkage's worst transmission; a mask the
+    DRC refuses (memsyn_cli.layout.mask), with its first violation."""
     v, failed = j.validation, {c.name for c in j.checks if not c.passed}
     a, where = collinearity_deg(prb)
     out = []
+    refused = j.mask.failed if j.mask is not None else []
+    if refused:
+        out.append(f"the mask written for it fails {refused[0].name}: {refused[0].detail.split('; ')[0]}")
     if "validation-converged" in failed:
         out.append("the device stops following its linkage inside the range (a snap or a locked joint)")
     if "validation-strain" in failed:

@@ -8,7 +8,8 @@
                 validate the drawn device                -> its own motion against the spec's budget
                 (function generators: compensate the synthesis for the device's error, validate again;
                  strain or a closing gap: re-size the hinges from what the validation measured)
-                draw it at the spec's arc tolerance      -> the layout that would be written
+                draw it at the spec's arc tolerance      -> the polygons judged again, the modes (modal-ratio)
+                frame it as the mask that is written     -> layout-valid, memsyn's DRC, on SOI the release
     the chosen design: the best by design.objective among each candidate's first design that passes
 
 A candidate whose links cross (or whose linkage fails its own checks while another's pass) is dropped before
@@ -17,7 +18,9 @@ variant is dropped the candidate is too: nothing scale-free is ever grown. The s
 every candidate and variant was judged at it, never past design.max_die_um, and (objective area) not for a
 candidate whose joints alone would span more than the best die found. Once a validated device misses its
 target, its candidate jumps to the scale the error asks for (`needed_scale`), and a pass after a jump is
-refined by bisection over the standard scales skipped (`_refine`).
+refined by bisection over the standard scales skipped (`_refine`). A final drawing whose modes or mask fail
+(memsyn_cli.layout.mask: the DRC's rules and where, in the round's `failed`) is not the candidate's pass: the
+loop goes on to the next hinge variant and scale; the pipeline writes the chosen candidate's mask as judged here.
 
 What the loop may change for one candidate:
 - the hinge variant (`variants`): the arc's sweep when the spec does not fix it (a longer sweep fits the
@@ -111,9 +114,15 @@ class _Run:
                                      passed=j.passed, failed=j.failed(), figures=j.figures, stop=stop))
         self.mine.append(len(self.rounds))
 
-    def then(self, stop: str) -> None:  # its last round was recorded by the compensation: add what the loop did next
+    def then(self, stop: str, j: _Judged | None = None) -> None:
+        """Its last round was recorded already (by the compensation, or before its final drawing): add what the
+        loop did next; given j, its final drawing, the round's verdict is j's (a mask the DRC refuses, a mode too
+        near: the round did not pass, and its failed checks say where)."""
         k = self.mine[-1] - 1
-        self.rounds[k] = self.rounds[k].model_copy(update={"stop": f"{self.rounds[k].stop}; then {stop}"})
+        update = {"stop": f"{self.rounds[k].stop}; then {stop}"}
+        if j is not None:
+            update.update(passed=j.passed, failed=j.failed())
+        self.rounds[k] = self.rounds[k].model_copy(update=update)
 
     def keep(self, j: _Judged) -> None:
         """The best candidate so far when none passes: validated beats drawn beats placed; among validated, the one
@@ -236,10 +245,11 @@ def _at_scale(run: _Run, s: float, spec, material) -> float | None:
                 break
             if val is None:
                 j = cur.final(j, lspec.arc_tolerance_um)
-                run.record(j, "every check passes: stop" if j.passed else "fails at the spec's arc tolerance")
+                run.record(j, "every check passes: stop" if j.passed else _why_final(j))
                 if j.passed:
                     run.passed = j
                     return None
+                run.keep(j)  # failing only what the final drawing judged (its mask): a best to report
                 break
             j = _validated(j, val(s, j.hinges), spec.design)
             compensated = False
@@ -254,12 +264,11 @@ def _at_scale(run: _Run, s: float, spec, material) -> float | None:
             end = run.then if compensated else functools.partial(run.record, j)
             if j.passed:  # the layout that would be written: drawn at the spec's arc tolerance
                 j = cur.final(j, lspec.arc_tolerance_um)
-                run.then("drawn at the spec's arc tolerance: stop" if j.passed else
-                         "the device drawn at the spec's arc tolerance fails " + ", ".join(j.failed()))
+                run.then("drawn at the spec's arc tolerance: stop" if j.passed else _why_final(j), j)
                 if j.passed:
                     run.passed = j
                     return None
-                run.keep(j)  # validated, failing only what the final drawing judged (modal-ratio): a best to report
+                run.keep(j)  # validated, failing only what the final drawing judged (modes, mask): a best to report
                 break
             run.keep(j)
             err, budget = _target(j.validation)
@@ -285,6 +294,14 @@ def _at_scale(run: _Run, s: float, spec, material) -> float | None:
             break
         run.learnt[types] = learnt.strain
     return missed
+
+
+def _why_final(j: _Judged) -> str:
+    """Why a candidate's final drawing is not its pass (its round's `stop`): its polygons at the spec's arc
+    tolerance, its modes, or the mask written from it (the DRC; _Candidates.masked)."""
+    mask = j.mask is not None and j.mask.failed
+    what = "the mask written from it" if mask else "the device drawn at the spec's arc tolerance"
+    return f"{what} fails {', '.join(j.failed())}: the loop goes on to the next hinge variant or scale"
 
 
 def _compensate(j: _Judged, cur: _Candidates, val, it: comp_.Broyden, comp: comp_.Compensator, learnt: _Learnt,

@@ -18,6 +18,7 @@ from memsyn_cli.design_rounds import _Judged, _label
 from memsyn_cli.hinges.model import Hinge
 from memsyn_cli.kinematics import compensate as comp_
 from memsyn_cli.layout import build
+from memsyn_cli.layout.mask import Mask
 from memsyn_cli.prb import PrbLinkage
 from memsyn_cli.spec.base import Strict
 
@@ -92,6 +93,7 @@ class Outcome:
     validation: Any = None  # the validation of the drawn device, when there is one
     linkage: Any = None  # the compensated synthesis (KinematicsResult) the device is drawn from; None: the spec's
     compensation: comp_.Compensation | None = None  # the compensation run of the candidate drawn, when one ran
+    mask: Mask | None = None  # the mask written from its final drawing and its checks (the loop judged it)
 
     @property
     def prb(self) -> PrbLinkage | None:
@@ -147,5 +149,5 @@ def _finish(j: _Judged, rounds, angles, lspec, ok: bool, text: str, name: str = 
                             if c.applied else f"compliance-compensated synthesis tried ({c.iterations} iterations, "
                             f"{c.stop}); the device drawn is the synthesis's own linkage"))
     return Outcome(j.scale, j.hinges, j.drawn if j.reached != "hinges" else None, checks, rounds,
-                   scales.motion_note(j.scale, angles), j.validation, j.linkage, c)
+                   scales.motion_note(j.scale, angles), j.validation, j.linkage, c, j.mask)
 

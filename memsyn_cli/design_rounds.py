@@ -22,6 +22,7 @@ from memsyn_cli.hinges import substitute
 from memsyn_cli.hinges.model import Hinge
 from memsyn_cli.kinematics import compensate as comp_
 from memsyn_cli.layout import build
+from memsyn_cli.layout import mask as masks
 from memsyn_cli.prb import PrbLinkage
 
 
@@ -48,6 +49,7 @@ class _Judged:
     hinge_checks: list[Check] = field(default_factory=list)  # the checks judged without polygons
     compensation: comp_.Compensation | None = None  # the compensation run that drew this linkage, or tried to
     validation_checks: list[Check] = field(default_factory=list)  # the validation's checks and the ceilings on it
+    mask: masks.Mask | None = None  # the mask written from its final drawing, judged (`_Candidates.final`)
 
     @property
     def passed(self) -> bool:
@@ -209,10 +211,24 @@ class _Candidates:
 
     def final(self, j: _Judged, tol: float) -> _Judged:
         """A candidate that passed everything, drawn at the spec's arc tolerance (the layout written) and
-        judged again on those polygons; its validation kept (it depends on the hinges, not the polygons)."""
+        judged again on those polygons; its validation kept (it depends on the hinges, not the polygons); then
+        its modes (`modes_failed`) and the mask written from it (`masked`), each only while it still passes."""
         d = self.draw(j, tol)
         d = dataclasses.replace(d, checks=d.checks + j.validation_checks, reached=j.reached, validation=j.validation)
-        return dataclasses.replace(d, checks=d.checks + self.modes_failed(d)) if d.passed else d
+        d = dataclasses.replace(d, checks=d.checks + self.modes_failed(d)) if d.passed else d
+        return self.masked(d) if d.passed else d
+
+    def masked(self, j: _Judged) -> _Judged:
+        """The mask that would be written for drawn candidate j (memsyn_cli.layout.mask: framed, judged by
+        `layout-valid`, memsyn's DRC and on SOI the release), kept with it for the pipeline to write; its failed
+        checks join the candidate's, so a mask the DRC refuses is not the candidate's pass and the loop tries its
+        next hinge variant and scale (guidance_5pose's poses halved at scale 2 on RIE: the 220° arc at L leaves a
+        5.4–8.5 µm slot against the input link, drc-notch). A DRC failure is not scale-free (scale.SCALE_FREE):
+        the slots and webs it finds lie between hinges and links, which a scale or another variant moves. The
+        actuator, drawn later by the pipeline, is not on it: the pipeline judges the mask again when there is one."""
+        spec = self.spec if self.process is self.spec.process else self.spec.model_copy(update={"process": self.process})
+        m = masks.of_device(self.prb.scaled(j.scale), j.drawn, spec)
+        return dataclasses.replace(j, checks=j.checks + m.failed, mask=m)
 
     def modes_failed(self, j: _Judged) -> list[Check]:
         """`modal-ratio` when the drawn, validated device fails it (else nothing: the pipeline judges and

@@ -13,8 +13,7 @@ from memsyn_cli import design_loop, kinematics, scale
 from memsyn_cli.checks import check
 from memsyn_cli.kinematics import compensate
 from memsyn_cli.design import Design, DrawnLinkage
-from memsyn_cli.layout import build as layout
-from memsyn_cli.layout import frame
+from memsyn_cli.layout import mask
 from memsyn_cli.mechanics.materials import resolve
 from memsyn_cli.spec.design import DesignSpec
 from memsyn_cli.topology import graph
@@ -82,8 +81,10 @@ def run(spec: DesignSpec, device=None) -> Design:
                       prb_drawn=None if out.prb is None else DrawnLinkage.of(out.prb, out.compensation),
                       compensation=out.compensation, candidates=found.records, design=found.choice)
         drawn = out.drawn is not None and out.passed  # never draw overlapping shapes, nor a device that misses its budget
+        # the mask the loop built and judged for the chosen device (memsyn_cli.layout.mask; built here if it did not)
+        written = (out.mask or mask.of_device(prb.scaled(out.scale), out.drawn, spec)) if drawn else None
         if drawn:
-            design["layout"] = layout.to_layout(prb.scaled(out.scale), out.drawn, spec.layout)
+            design["layout"] = written.drawn
         if out.validation is not None and out.drawn is not None and spec.validation.modal:
             from memsyn_cli.validation import modal  # the drawn device's modes about its rest state
 
@@ -111,23 +112,10 @@ def run(spec: DesignSpec, device=None) -> Design:
             die = die_of(design["layout"])  # the written silicon's own bounding box (actuator included; 1 nm grid)
             area = {"objective_value": die[0] * die[1] * 1e-6} if found.choice.objective == "area" else {}
             design["design"] = found.choice.model_copy(update={"die_um": die, **area})
-            design["layout"] = frame.complete(design["layout"], spec, spec.name)  # etch, die, text, marks
-            valid = layout.validity(design["layout"])
-            checks.append(valid)
-            from memsyn_cli.layout import drc  # the mask as a fab's DRC sees it: merged per layer
-
-            if not valid.passed:  # (invalid polygons, or beyond GDSII's range: no mask to judge)
-                checks.append(check("drc", False, "not run: the layout is not valid (see layout-valid)"))
-            else:
-                checks += drc.checks(drc.check_layout(design["layout"], spec.process, spec.layout.arc_tolerance_um))
-                if spec.process.etch == "soi":  # the HF release on the written polygons: released parts free, anchors kept
-                    from memsyn_cli.layout import release
-
-                    checks += release.written_checks(drc.layers_of_layout(design["layout"]), spec.process)
-                if design.get("actuator") is not None:  # rotor, stators and field: separate nets on the written mask
-                    from memsyn_cli.layout import nets
-
-                    checks += nets.check_nets(design["layout"], spec.process.mask_trench_um, spec.layout.arc_tolerance_um)
+            if design.get("actuator") is not None:  # the comb is on the mask: framed and judged again, its nets too
+                written = mask.judged(design["layout"], spec, nets=True)
+            design["layout"] = written.layout  # etch, die, text, marks (frame.complete)
+            checks += written.checks  # layout-valid, the DRC as a fab's sees it (merged per layer), the SOI release
     return Design(**design, checks=checks)
 
 

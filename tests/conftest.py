@@ -173,10 +173,6 @@ KNOWN_FAILING: dict[str, str] = {
     "tests/test_position_compensation.py::test_three_poses_no_pivots_meets_the_budgets_on_rie": (
         "guidance_3pose fails, as .ci/expected.yaml records (pin M meets its socket by 0.09 µm at the margin's end, "
         "modal ratio 2.84)"),
-    "tests/test_device_positions.py::test_explicit_scale_on_positions_says_so": (
-        "guidance_5pose with its poses halved, drawn at scale 2 (the test's case): hinge L's beam end joins the input "
-        "link leaving a 5.4-8.5 µm slot at (76, 121) µm (limit 9.4 µm), so drc-notch and drc-device-trench fail; the "
-        "design loop does not run the DRC on its candidates, so it does not see it"),
     "tests/test_device_function.py::test_loop_designed_function_generators_meet_the_budget_in_the_continuum[function_log10]": (
         "the continuum puts function_log10's drawn device at 1.002° against its 1° budget, memsyn's beam model at "
         "0.996°: the example passes by less than the two models' agreement; the loop keeps no model margin yet"),

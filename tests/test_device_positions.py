@@ -83,15 +83,44 @@ def test_auto_never_rescales_positions(cli, tmp_path):
     assert not (tmp_path / "out" / "guidance_5pose" / "mask.gds").exists()
 
 
-def test_explicit_scale_on_positions_says_so(cli, tmp_path):
-    """A number the spec gives is honoured on a task of positions, and the outputs say the motion is scaled."""
+def _scaled(tmp_path, process: dict | None) -> Path:
+    """guidance_5pose with its poses halved, at layout.scale 2 (`process`: None keeps _tiny's default RIE)."""
     spec = tmp_path / "scaled.yaml"
     body = yaml.safe_load(_tiny("guidance_5pose.yaml", 0.5).replace("scale: auto", "scale: 2"))
     body["synthesis"].update(max_position_error_um=5.0, max_angle_error_deg=1.2)  # the note, not the budget, here
     body["validation"] = {"modal": False}  # the half-size poses' parasitic mode is 2.9x the mechanism's: not this test's
+    if process is not None:
+        body["process"] = process
     spec.write_text(yaml.safe_dump(body))
-    code, out, _ = cli("synth", spec, "-o", tmp_path / "out", "--formats", "json")
+    return spec
+
+
+def test_explicit_scale_on_positions_says_so(cli, tmp_path):
+    """A number the spec gives is honoured on a task of positions, and the outputs say the motion is scaled. On
+    guidance_5pose's own process (DRIE): on the default RIE no device of the half-size poses at scale 2 has a mask
+    the DRC passes (the next test)."""
+    process = yaml.safe_load((ROOT / "specs" / "guidance_5pose.yaml").read_text())["process"]
+    code, out, _ = cli("synth", _scaled(tmp_path, process), "-o", tmp_path / "out", "--formats", "json")
     assert code == 0, out
     d = json.loads((tmp_path / "out" / "guidance_5pose" / "design.json").read_text())
     assert d["scale"] == 2 and d["motion_scaled"] and "×2" in d["scale_note"]
     assert "motion is scaled ×2" in out
+    assert d["layout"] is not None and all(c["passed"] for c in d["checks"] if c["name"].startswith("drc"))
+
+
+def test_explicit_scale_writes_no_mask_the_drc_refuses(cli, tmp_path):
+    """The same poses and scale on RIE: the design loop judges each candidate's mask by the DRC, so the run either
+    writes a mask the DRC passes or fails with no mask, the refused mask's rules named in design_loop[] (the 220°
+    arc at L leaves a slot under the 9.4 µm notch limit against the input link; the 180° arc does not fit; before
+    the loop ran the DRC, that mask was written and failed drc-notch)."""
+    code, out, _ = cli("synth", _scaled(tmp_path, None), "-o", tmp_path / "out", "--formats", "json")
+    d = json.loads((tmp_path / "out" / "guidance_5pose" / "design.json").read_text())
+    assert d["scale"] == 2 and d["motion_scaled"] and "×2" in d["scale_note"]
+    drc = [c for c in d["checks"] if c["name"].startswith("drc")]
+    if code == 0:
+        assert d["layout"] is not None and drc and all(c["passed"] for c in drc), out
+        return
+    assert code == 1 and d["layout"] is None, out
+    refused = [f for r in d["design_loop"] for f in r["failed"] if f.startswith("drc-")]
+    assert refused and all("µm]" in f for f in refused), d["design_loop"]  # each with where its mask fails
+    assert not any(c["passed"] for c in drc)  # only the refused mask's failed rules: no mask was judged as written

@@ -322,8 +322,9 @@ def test_a_layout_that_is_not_valid_is_not_judged_by_the_drc():
 
 
 def test_the_pipeline_runs_no_drc_on_a_layout_that_is_not_valid(monkeypatch):
-    """The pipeline's side of it: with GDSII's range lowered to 100 µm the example four-bar (1 mm) is drawn
-    "beyond" it, fails layout-valid, gets one `drc` check saying it was not run, no drc-* rule checks, and fails."""
+    """The pipeline's side of it (each candidate's mask is judged in the design loop, memsyn_cli.layout.mask):
+    with GDSII's range lowered to 100 µm the example four-bar (1 mm) is drawn "beyond" it, fails layout-valid,
+    gets one `drc` check saying it was not run, no drc-* rule checks, and fails."""
     import yaml
 
     from memsyn_cli.layout import build

@@ -824,7 +824,8 @@ def check_layout(layout, process, arc_tolerance_um: float) -> Report:
 
 def checks(report: Report) -> list:
     """The DRC as design checks: one per rule that ran, failed with each violation's rule, value
-    and location."""
+    and location (the first violation's place is the check's `location`, so that the design loop's
+    record of a round names where its mask fails)."""
     from memsyn_cli.checks import check as mk
 
     by_rule: dict[str, list[Violation]] = {}
@@ -835,7 +836,8 @@ def checks(report: Report) -> list:
         vs = by_rule.get(rule, [])
         if vs:
             more = f"; and {len(vs) - 5} more" if len(vs) > 5 else ""
-            out.append(mk(_name(rule), False, "; ".join(v.line() for v in vs[:5]) + more))
+            out.append(mk(_name(rule), False, "; ".join(v.line() for v in vs[:5]) + more,
+                          f"({vs[0].x:.1f}, {vs[0].y:.1f}) µm"))
         else:
             out.append(mk(_name(rule), True, _passed_text(rule, report)))
     return out
