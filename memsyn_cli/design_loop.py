@@ -9,7 +9,7 @@
                 (function generators: compensate the synthesis for the device's error, validate again;
                  strain or a closing gap: re-size the hinges from what the validation measured)
                 draw it at the spec's arc tolerance      -> the polygons judged again, the modes (modal-ratio)
-                frame it as the mask that is written     -> layout-valid, memsyn's DRC, on SOI the release
+                frame it as the mask that is written     -> layout-valid, memsyn's DRC (the SOI release: later)
     the chosen design: the best by design.objective among each candidate's first design that passes
 
 A candidate whose links cross (or whose linkage fails its own checks while another's pass) is dropped before

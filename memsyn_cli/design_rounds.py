@@ -220,14 +220,19 @@ class _Candidates:
 
     def masked(self, j: _Judged) -> _Judged:
         """The mask that would be written for drawn candidate j (memsyn_cli.layout.mask: framed, judged by
-        `layout-valid`, memsyn's DRC and on SOI the release), kept with it for the pipeline to write; its failed
-        checks join the candidate's, so a mask the DRC refuses is not the candidate's pass and the loop tries its
-        next hinge variant and scale (guidance_5pose's poses halved at scale 2 on RIE: the 220° arc at L leaves a
-        5.4–8.5 µm slot against the input link, drc-notch). A DRC failure is not scale-free (scale.SCALE_FREE):
-        the slots and webs it finds lie between hinges and links, which a scale or another variant moves. The
-        actuator, drawn later by the pipeline, is not on it: the pipeline judges the mask again when there is one."""
+        `layout-valid` and memsyn's DRC), kept with it for the pipeline to write; its failed checks join the
+        candidate's, so a mask the DRC refuses is not the candidate's pass and the loop tries its next hinge
+        variant and scale (guidance_5pose's poses halved at scale 2 on RIE: the 220° arc at L leaves a 5.4–8.5 µm
+        slot against the input link, drc-notch). A DRC failure is not scale-free (scale.SCALE_FREE): the slots and
+        webs it finds lie between hinges and links, which a scale or another variant moves. The actuator, drawn
+        later by the pipeline, is not on it: the pipeline judges the mask again when there is one.
+
+        The SOI release is left to the pipeline (mask.released), measured on fourbar_function's SOI variant: its
+        check is 2.6 s of a mask's 14 s, but as a judgement of the loop it sent the search up every scale (the
+        mixed variant's mask leaves a patch of the coupler unreleased, release-free, at 4×, 6× and 8× alike: each
+        mask 20–70 s there), past 25 minutes where the loop without it ends in 4."""
         spec = self.spec if self.process is self.spec.process else self.spec.model_copy(update={"process": self.process})
-        m = masks.of_device(self.prb.scaled(j.scale), j.drawn, spec)
+        m = masks.of_device(self.prb.scaled(j.scale), j.drawn, spec, release=False)
         return dataclasses.replace(j, checks=j.checks + m.failed, mask=m)
 
     def modes_failed(self, j: _Judged) -> list[Check]:

@@ -114,6 +114,8 @@ def run(spec: DesignSpec, device=None) -> Design:
             design["design"] = found.choice.model_copy(update={"die_um": die, **area})
             if design.get("actuator") is not None:  # the comb is on the mask: framed and judged again, its nets too
                 written = mask.judged(design["layout"], spec, nets=True)
+            else:  # the loop's: on SOI the release of the written polygons is judged here, not in the loop
+                written = mask.released(written, spec)
             design["layout"] = written.layout  # etch, die, text, marks (frame.complete)
             checks += written.checks  # layout-valid, the DRC as a fab's sees it (merged per layer), the SOI release
     return Design(**design, checks=checks)
