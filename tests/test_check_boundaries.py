@@ -54,36 +54,45 @@ def test_drc_space_at_its_limit(f):
 
 @pytest.mark.parametrize("f", [BELOW, ABOVE])
 def test_drc_min_area_at_its_limit(f):
-    """A square body of f x min_area (its side well over the minimum line: only the area rule decides)."""
-    side = math.sqrt(f * RULES.min_area_um2)
+    """A square body of f x min_area (its side well over the minimum line: only the area rule decides), its side on
+    the 1 nm grid as every mask is (the DRC judges the merged silicon on it: drc.on_grid)."""
+    side = round(math.sqrt(f * RULES.min_area_um2), 3)
     hits = _hits("min-area", box(0, 0, side, side))
     assert bool(hits) == (f < 1)
     if hits:
-        assert hits[0].value == pytest.approx(f * RULES.min_area_um2)
+        assert hits[0].value == pytest.approx(side * side)
 
 
 @pytest.mark.parametrize("f", [BELOW, ABOVE])
 def test_drc_min_hole_at_its_limit(f):
-    """A square hole of f x min_hole in a plate (its side well over the minimum trench)."""
-    side = math.sqrt(f * RULES.min_hole_um2)
+    """A square hole of f x min_hole in a plate (its side well over the minimum trench), on the 1 nm grid."""
+    side = round(math.sqrt(f * RULES.min_hole_um2), 3)
     plate = box(-40, -40, 40, 40).difference(box(0, 0, side, side))
     hits = _hits("min-hole", plate)
     assert bool(hits) == (f < 1)
     if hits:
-        assert hits[0].value == pytest.approx(f * RULES.min_hole_um2)
+        assert hits[0].value == pytest.approx(side * side)
 
 
 def _parallelogram(angle_deg: float, side: float = 100.0) -> Polygon:
+    """Its vertices on the 1 nm grid, as every mask's are (the DRC judges the merged silicon on it)."""
     a = math.radians(angle_deg)
-    return Polygon([(0, 0), (side, 0), (side + side * math.cos(a), side * math.sin(a)),
-                    (side * math.cos(a), side * math.sin(a))])
+    c, d = round(side * math.cos(a), 3), round(side * math.sin(a), 3)
+    return Polygon([(0, 0), (side, 0), (side + c, d), (c, d)])
+
+
+def _corner_deg(angle_deg: float, side: float = 100.0) -> float:
+    """The acute corner of `_parallelogram` as drawn (its rounded vertices)."""
+    a = math.radians(angle_deg)
+    return math.degrees(math.atan2(round(side * math.sin(a), 3), round(side * math.cos(a), 3)))
 
 
 def test_drc_acute_angle_89_fails_90_passes():
     """A parallelogram of 89° (and 91°) corners has two acute silicon corners, a rectangle's 90° corners are
     none; cut out of a plate as a hole, its two 89° corners are acute trench corners."""
     hits = _hits("acute-angle", _parallelogram(89.0))
-    assert len(hits) == 2 and all(v.value == pytest.approx(89.0) and v.detail == "silicon corner" for v in hits)
+    assert len(hits) == 2 and all(v.value == pytest.approx(_corner_deg(89.0)) and v.detail == "silicon corner"
+                                  for v in hits)
     assert not _hits("acute-angle", _parallelogram(90.0))
     holed = box(-300, -300, 400, 400).difference(_parallelogram(89.0))
     trench = _hits("acute-angle", holed)
@@ -469,5 +478,5 @@ def test_drc_acute_angle_is_located_at_its_corner():
 
     hits = _hits("acute-angle", shapely.affinity.translate(_parallelogram(89.0, side=50.0), 7.0, 3.0))
     corners = {(round(v.x, 6), round(v.y, 6)) for v in hits}
-    assert corners == {(7.0, 3.0), (round(7.0 + 50.0 + 50.0 * math.cos(math.radians(89.0)), 6),
-                                    round(3.0 + 50.0 * math.sin(math.radians(89.0)), 6))}
+    assert corners == {(7.0, 3.0), (round(7.0 + 50.0 + round(50.0 * math.cos(math.radians(89.0)), 3), 6),
+                                    round(3.0 + round(50.0 * math.sin(math.radians(89.0)), 3), 6))}

@@ -93,6 +93,7 @@ def test_final_rejects_a_design_whose_parasitic_mode_is_too_near(monkeypatch, ra
     c.spec = NS(validation=NS(modal=True, min_mode_ratio=3.0, judge_out_of_plane_modes=False))
     drawn = dr._Judged(1.0, (), 220.0, [], [check("hinge-fit", True, "fits")], "drawn", drawn=NS(bodies={}))
     monkeypatch.setattr(c, "draw", lambda j, tol: drawn, raising=False)
+    monkeypatch.setattr(c, "masked", lambda j: j, raising=False)  # the mask's judgement: tests/test_loop_mask.py
     monkeypatch.setattr(modal, "of_device", lambda *a: _modes(ratio))
     validated = dataclasses.replace(drawn, validation=NS(), validation_checks=[check("validation-strain", True, "ok")])
     out = c.final(validated, 0.01)

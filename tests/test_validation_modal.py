@@ -106,9 +106,10 @@ def test_fourbar_mechanism_mode_against_the_prb_rayleigh_figure(fourbar4):
 def test_hinge_width_raises_the_mechanism_mode():
     """Beams 3.2 → 4 µm at a fixed radius and link width (3.2 µm: the least the process allows, its minimum line at
     the high etch corner): k ∝ w³, so f ∝ w^1.5 when the links carry the inertia (5 %; the pads, which follow the
-    beam width, add a little)."""
-    f3 = _fourbar(4.0, link_width_um=20.0, radius_um=100.0, width_um=3.2).mechanism_mode_Hz
-    f4 = _fourbar(4.0, link_width_um=20.0, radius_um=100.0, width_um=4.0).mechanism_mode_Hz
+    beam width, add a little). Arcs of R 120 µm: at R 100 the 3.2 µm device's mask leaves a 3.93 µm notch beside
+    joint D (the drc-notch limit 4.4 µm), which the design loop refuses since it judges each candidate's mask."""
+    f3 = _fourbar(4.0, link_width_um=20.0, radius_um=120.0, width_um=3.2).mechanism_mode_Hz
+    f4 = _fourbar(4.0, link_width_um=20.0, radius_um=120.0, width_um=4.0).mechanism_mode_Hz
     assert f4 / f3 == pytest.approx((4 / 3.2) ** 1.5, rel=0.05)
 
 

@@ -102,8 +102,8 @@ def run(specs: list[Path], as_json: bool, out: Path | None, quiet: bool = False,
     return code
 
 
-def _p(p) -> str:
-    return "      —      " if p is None else f"({p[0]:8.3f}, {p[1]:8.3f})"
+def _p(p) -> str:  # a coordinate that rounds to zero prints as 0.000, whatever the sign of the solver's round-off
+    return "      —      " if p is None else f"({round(p[0], 3) + 0.0:8.3f}, {round(p[1], 3) + 0.0:8.3f})"
 
 
 def table(rep) -> str:
