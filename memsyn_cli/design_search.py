@@ -35,7 +35,7 @@ def _beyond(run, s: float, dspec, leader: float | None) -> str:
     """Why candidate `run` is not drawn at scale s, or "": its die would exceed design.max_die_um, or (objective
     area) could not be smaller than the best found so far (`leader`, mm²)."""
     x, y = linkage_span_um(run.cand.prb, s)
-    if run.cap is not None and s > run.cap:
+    if run.cap is not None and s >= run.cap:  # (a jump back may name the capped scale itself: judged already)
         return f"its die at scale {run.cap:g} already exceeds design.max_die_um; a larger scale only grows it"
     if dspec.max_die_um is not None and (x > dspec.max_die_um[0] or y > dspec.max_die_um[1]):
         return (f"at scale {s:g} its joints alone span {x:.0f} × {y:.0f} µm, beyond design.max_die_um "

@@ -22,3 +22,5 @@ layout:
   scale: auto
 design:
   max_die_um: [2600, 2600]  # the die it must fit: the search never draws a candidate beyond it
+  candidates: 2             # the two best linkages the screen keeps are drawn (5 of 9 cross): the same design as
+                            # with the default 4 (linkage #6 at 5x), in half the CPU time (53 s against 102 s)
