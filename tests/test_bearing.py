@@ -297,7 +297,9 @@ def log10():
     spec = api.load_spec(ROOT / "specs" / "function_log10.yaml")
     spec = spec.model_copy(update={"layout": spec.layout.model_copy(update={"scale": 8.0}),
                                    "validation": spec.validation.model_copy(update={"enabled": False}),
-                                   "design": spec.design.model_copy(update={"max_die_um": None})})  # (2.6 mm: 5x)
+                                   # the device these tests were derived on: the example's search before its die
+                                   # ceiling (2.6 mm: 5x) and its two-candidate limit
+                                   "design": spec.design.model_copy(update={"max_die_um": None, "candidates": 4})})
     return spec, design(spec)
 
 
