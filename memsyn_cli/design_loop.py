@@ -220,8 +220,10 @@ def _below_cap(run: _Run, spec, material) -> None:
     standard scales it skipped (between its last validated miss and that scale), largest first, until one passes
     (the jump's estimate is conservative; a die at the ceiling does not say the scales under it fail:
     function_log10's linkage #6 jumped from 2.5 to 6, over the ceiling there, and passes at 5)."""
-    below = [s for s, _ in run.seen]
-    for m in reversed([s for s in scales.SCALES if below and max(below) < s < run.cap]):
+    if not run.seen:
+        return
+    lo = max(s for s, _ in run.seen)
+    for m in reversed([s for s in scales.SCALES if lo < s < run.cap]):
         run.note = f"scale {m:g}: below the ceiling its jump to {run.cap:g} met, a scale it skipped"
         _at_scale(run, m, spec, material)
         if run.passed is not None or not run.variants:
